@@ -1,0 +1,1 @@
+//! LAVA controller library (work in progress).

@@ -1,0 +1,45 @@
+//! LAVA's configuration schema, shared by the controller, the simulator and (later) vision.
+//!
+//! Each file in `config/` is TOML. A raw struct (`*File`) mirrors the file with serde,
+//! rejecting unknown keys; [`Validate::validate`] turns it into a checked struct whose every
+//! number is inside its documented bounds. Errors name the file, the field, the value and the
+//! limit ([`ConfigError`]). Which schema a file has follows from its name: `sim*.toml` is a
+//! [`SimConfig`], `controller*.toml` a [`ControllerConfig`].
+
+pub mod check;
+pub mod controller;
+pub mod error;
+pub mod load;
+pub mod sim;
+
+pub use controller::{ControllerConfig, ControllerFile, RobotLink, ServoParams};
+pub use error::{ConfigError, FieldError};
+pub use load::{from_file, from_str, Validate};
+pub use sim::{SimConfig, SimFile};
+
+use std::path::Path;
+
+/// A configuration of any kind in `config/`, chosen by file name.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnyConfig {
+    /// `sim*.toml`.
+    Sim(SimConfig),
+    /// `controller*.toml`.
+    Controller(ControllerConfig),
+}
+
+/// Loads any file of `config/`, choosing the schema by its name.
+pub fn load_any(file: &Path) -> Result<AnyConfig, ConfigError> {
+    let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    if name.starts_with("sim") {
+        from_file::<SimFile>(file).map(AnyConfig::Sim)
+    } else if name.starts_with("controller") {
+        from_file::<ControllerFile>(file).map(AnyConfig::Controller)
+    } else {
+        Err(ConfigError::Parse {
+            file: file.to_path_buf(),
+            message: "unknown configuration kind: the name must start with `sim` or `controller`"
+                .to_owned(),
+        })
+    }
+}

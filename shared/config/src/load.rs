@@ -1,0 +1,31 @@
+//! Reading a TOML file into a raw schema struct and validating it into its checked form.
+
+use crate::error::{ConfigError, FieldError};
+use serde::de::DeserializeOwned;
+use std::path::Path;
+
+/// A raw schema that validates into a checked configuration.
+pub trait Validate: DeserializeOwned {
+    /// The checked configuration.
+    type Checked;
+    /// Checks every bound; the first violation is returned.
+    fn validate(self) -> Result<Self::Checked, FieldError>;
+}
+
+/// Parses TOML text (from `file`, for messages) and validates it.
+pub fn from_str<T: Validate>(text: &str, file: &Path) -> Result<T::Checked, ConfigError> {
+    let raw: T = toml::from_str(text).map_err(|e| ConfigError::Parse {
+        file: file.to_path_buf(),
+        message: e.to_string().trim_end().to_owned(),
+    })?;
+    raw.validate().map_err(|e| e.in_file(file))
+}
+
+/// Reads, parses and validates a file.
+pub fn from_file<T: Validate>(file: &Path) -> Result<T::Checked, ConfigError> {
+    let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+        file: file.to_path_buf(),
+        source,
+    })?;
+    from_str::<T>(&text, file)
+}

@@ -1,0 +1,71 @@
+//! Loads every file in `config/` and checks that bad lines are refused with a named error.
+
+use lava_config::{from_str, load_any, ConfigError, ControllerFile, SimFile};
+use std::path::{Path, PathBuf};
+
+fn config_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../config")
+}
+
+#[test]
+fn every_file_in_config_loads() {
+    let mut seen = 0;
+    for entry in std::fs::read_dir(config_dir()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            load_any(&path).unwrap_or_else(|e| panic!("{e}"));
+            seen += 1;
+        }
+    }
+    assert!(
+        seen >= 2,
+        "expected at least the sim and controller configs, saw {seen}"
+    );
+}
+
+#[test]
+fn defaults_are_valid() {
+    let _ = lava_config::SimConfig::default();
+    let _ = lava_config::ControllerConfig::default();
+}
+
+#[test]
+fn out_of_range_names_file_field_value_and_limit() {
+    let err =
+        from_str::<ControllerFile>("[servo]\ngain = 5000.0\n", Path::new("c.toml")).unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, ConfigError::OutOfRange { .. }), "{text}");
+    for part in ["c.toml", "servo.gain", "5000", "[100, 2000]"] {
+        assert!(text.contains(part), "{text} lacks {part}");
+    }
+}
+
+#[test]
+fn unknown_key_is_refused_with_its_line() {
+    let err = from_str::<SimFile>(
+        "[arm]\nmax_speed = 1.0\nwarp_drive = 3\n",
+        Path::new("s.toml"),
+    )
+    .unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("s.toml") && text.contains("warp_drive") && text.contains("line 3"),
+        "{text}"
+    );
+}
+
+#[test]
+fn nan_and_joint_limits_are_refused() {
+    let err =
+        from_str::<SimFile>("[arm]\nmax_acceleration = nan\n", Path::new("s.toml")).unwrap_err();
+    assert!(err.to_string().contains("arm.max_acceleration"), "{err}");
+    let err = from_str::<SimFile>(
+        "[arm]\nhome_q = [0.0, 0.0, 9.0, 0.0, 0.0, 0.0]\n",
+        Path::new("s.toml"),
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("arm.home_q[2]"), "{err}");
+    let err = from_str::<ControllerFile>("[servo]\nfrequency_hz = 250.0\n", Path::new("c.toml"))
+        .unwrap_err();
+    assert!(err.to_string().contains("125 (CB3) or 500"), "{err}");
+}

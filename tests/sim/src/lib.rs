@@ -1,0 +1,1 @@
+//! lava-sim library (work in progress).
