@@ -16,7 +16,6 @@ import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 from dataclasses import dataclass, field
@@ -32,7 +31,7 @@ READY_TIMEOUT_S = 20.0
 # Last-resort guard for the pytest process itself: past this, faulthandler prints every
 # thread's stack and exits. Every child run has a much shorter timeout of its own.
 TEST_HARD_LIMIT_S = 180.0
-RESULT_PREFIX = "PEER_RESULT "
+RESULT_PREFIX = "PEER_RESULT "  # the child scripts print this prefix too
 
 # A home pose away from zero on every joint, so that "actual_q equals home" means the sim
 # really reports the configured pose (not a default of zeros or its built-in home).
@@ -249,7 +248,3 @@ def peer():
 
     return run
 
-
-def emit_result(result: dict) -> None:
-    """Called in the child: print the result line the parent looks for."""
-    print(RESULT_PREFIX + json.dumps(result), flush=True)

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
+import threading
 import time
 
 RESULT_PREFIX = "PEER_RESULT "
@@ -37,6 +39,30 @@ def target_at(q0, i: int):
 # --------------------------------------------------------------------------- child side
 
 
+def _bounded(what: str, timeout: float, fn, *args):
+    """Call a ur_rtde function that can block for minutes inside the C++ library (it waits
+    up to 300 s on some registers, and forever for the first data package). The bindings
+    release the GIL, so a thread with a join timeout can guard it. On a timeout, exit the
+    child with a message saying which call hung."""
+    box = {}
+
+    def call():
+        try:
+            box["value"] = fn(*args)
+        except BaseException as e:  # re-raised in the caller's thread
+            box["error"] = e
+
+    t = threading.Thread(target=call, daemon=True)
+    t.start()
+    t.join(timeout)
+    if t.is_alive():
+        print(f"TIMEOUT: {what} did not return within {timeout} s", flush=True)
+        os._exit(3)
+    if "error" in box:
+        raise box["error"]
+    return box.get("value")
+
+
 def _wait_runtime_state(r, want: int, timeout: float):
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
@@ -51,9 +77,9 @@ def scenario_servo(host: str) -> dict:
     import rtde_receive
 
     t0 = time.monotonic()
-    c = rtde_control.RTDEControlInterface(host)
+    c = _bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
     connect_s = time.monotonic() - t0
-    r = rtde_receive.RTDEReceiveInterface(host, 500.0)
+    r = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
     program_running = c.isProgramRunning()
     runtime_before = r.getRuntimeState()
     q0 = list(r.getActualQ())
@@ -69,6 +95,10 @@ def scenario_servo(host: str) -> dict:
         actual.append(list(r.getActualQ()))
         stamps.append(r.getTimestamp())
         runtime.append(r.getRuntimeState())
+        # A refused servoJ can take ~4 s each inside ur_rtde: stop at the first one, and
+        # stop a stream that runs far slower than real time.
+        if not oks[-1] or time.monotonic() - t_start > 6.0:
+            break
         c.waitPeriod(t_cycle)
     stream_s = time.monotonic() - t_start
     # The reading taken in cycle i comes from a state packet that is up to a cycle old;
@@ -78,32 +108,32 @@ def scenario_servo(host: str) -> dict:
         tail.append(list(r.getActualQ()))
         time.sleep(PERIOD)
 
-    servo_stop_ok = bool(c.servoStop())
+    servo_stop_ok = bool(_bounded("servoStop()", 5.0, c.servoStop))
     time.sleep(0.3)
     q_settled = list(r.getActualQ())
     t_stop = time.monotonic()
-    c.stopScript()
+    _bounded("stopScript()", 5.0, c.stopScript)
     stop_script_s = time.monotonic() - t_stop
     stopped_after = _wait_runtime_state(r, 1, 1.0)
     runtime_after = r.getRuntimeState()
     t_disc = time.monotonic()
-    c.disconnect()
+    _bounded("c.disconnect()", 5.0, c.disconnect)
     disconnect_s = time.monotonic() - t_disc
     ctrl_connected_after = c.isConnected()
     recv_still_connected = r.isConnected()
-    r.disconnect()
+    _bounded("r.disconnect()", 5.0, r.disconnect)
 
-    half = STEPS // 2
+    n = len(targets)
+    half = n // 2
     err_second_half = max(
-        abs(a - b) for tq, aq in zip(targets[half:], actual[half:]) for a, b in zip(aq, tq)
+        (abs(a - b) for tq, aq in zip(targets[half:], actual[half:]) for a, b in zip(aq, tq)), default=None
     )
     # Best error over a shift of k cycles (a lag the sim may model), for the report only.
     lag_errors = {}
     for k in (0, 5, 10, 25, 50):
         lag_errors[k] = max(
-            abs(a - b)
-            for tq, aq in zip(targets[half - k:STEPS - k], actual[half:])
-            for a, b in zip(aq, tq)
+            (abs(a - b) for tq, aq in zip(targets[half - k:n - k], actual[half:]) for a, b in zip(aq, tq)),
+            default=None,
         )
     moved_j0 = max(abs(aq[0] - q0[0]) for aq in actual + tail)
     moved_j5 = max(abs(aq[5] - q0[5]) for aq in actual + tail)
@@ -122,10 +152,10 @@ def scenario_servo(host: str) -> dict:
         "err_by_lag_cycles": lag_errors,
         "moved_j0": moved_j0,
         "moved_j5": moved_j5,
-        "peak_target_j0": max(t[0] for t in targets) - q0[0],
+        "peak_target_j0": max((t[0] for t in targets), default=q0[0]) - q0[0],
         "servo_stop_ok": servo_stop_ok,
         "q_settled": q_settled,
-        "final_target": targets[-1],
+        "final_target": targets[-1] if targets else q0,
         "stop_script_s": stop_script_s,
         "stopped_after_s": stopped_after,
         "runtime_after": runtime_after,
@@ -140,26 +170,28 @@ def scenario_reconnect(host: str) -> dict:
     import rtde_control
     import rtde_receive
 
-    r = rtde_receive.RTDEReceiveInterface(host, 500.0)
+    r = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
     out = {"sessions": []}
     for _ in range(2):
-        c = rtde_control.RTDEControlInterface(host)
+        c = _bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
         running = c.isProgramRunning()
         q = list(r.getActualQ())
         oks = []
         for _ in range(100):
             t_cycle = c.initPeriod()
             oks.append(bool(c.servoJ(q, SPEED, ACC, PERIOD, LOOKAHEAD, GAIN)))
+            if not oks[-1]:
+                break
             c.waitPeriod(t_cycle)
-        stop_ok = bool(c.servoStop())
-        c.stopScript()
+        stop_ok = bool(_bounded("servoStop()", 5.0, c.servoStop))
+        _bounded("stopScript()", 5.0, c.stopScript)
         stopped_after = _wait_runtime_state(r, 1, 1.0)
-        c.disconnect()
+        _bounded("c.disconnect()", 5.0, c.disconnect)
         out["sessions"].append(
             {"running": running, "n_true": sum(oks), "servo_stop_ok": stop_ok, "stopped_after_s": stopped_after}
         )
     out["recv_connected"] = r.isConnected()
-    r.disconnect()
+    _bounded("r.disconnect()", 5.0, r.disconnect)
     return out
 
 
@@ -168,21 +200,23 @@ def scenario_watchdog(host: str) -> dict:
     import rtde_control
     import rtde_receive
 
-    c = rtde_control.RTDEControlInterface(host)
-    r = rtde_receive.RTDEReceiveInterface(host, 500.0)
-    set_ok = bool(c.setWatchdog(10.0))
+    c = _bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
+    r = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
+    set_ok = bool(_bounded("setWatchdog(10.0)", 5.0, c.setWatchdog, 10.0))
     kicks = []
     end = time.monotonic() + 0.5
     while time.monotonic() < end:
         kicks.append(bool(c.kickWatchdog()))
+        if not kicks[-1]:
+            break
         time.sleep(0.01)
     runtime_while_kicked = r.getRuntimeState()
     t_quiet = time.monotonic()
     stopped_after = _wait_runtime_state(r, 1, 2.0)
     quiet_s = time.monotonic() - t_quiet
     running_after = c.isProgramRunning()
-    c.disconnect()
-    r.disconnect()
+    _bounded("c.disconnect()", 5.0, c.disconnect)
+    _bounded("r.disconnect()", 5.0, r.disconnect)
     return {
         "set_ok": set_ok,
         "kicks_true": sum(kicks),
@@ -214,7 +248,7 @@ def _fmt(res: dict) -> str:
 
 
 def test_servoj_stream_moves_the_arm(fresh_sim, peer):
-    res = peer(fresh_sim, __file__, "servo", 45.0)
+    res = peer(fresh_sim, __file__, "servo", 40.0)
     info = _fmt(res)
     assert res["program_running"], f"control script not running after connect\n{info}"
     assert res["runtime_before"] == 2, f"runtime_state {res['runtime_before']} after connect, want 2\n{info}"
@@ -250,7 +284,7 @@ def test_servoj_stream_moves_the_arm(fresh_sim, peer):
 
 
 def test_control_reconnects_after_disconnect(fresh_sim, peer):
-    res = peer(fresh_sim, __file__, "reconnect", 45.0)
+    res = peer(fresh_sim, __file__, "reconnect", 40.0)
     info = _fmt(res)
     for k, s in enumerate(res["sessions"], 1):
         assert s["running"], f"session {k}: control script not running after connect\n{info}"

@@ -1,1 +1,1 @@
-//! Behaviour cloning (placeholder; see issue 3).
+//! placeholder

@@ -1,1 +1,26 @@
-//! lava-sim library (work in progress).
+//! `lava-sim`: a simulated UR5e controller that speaks real RTDE.
+//!
+//! It stands in for the robot everywhere (tests, demo, benchmarks): the public ur_rtde client
+//! and LAVA's own client both drive it. It serves RTDE on 30004 (several clients at once),
+//! the dashboard on 29999 and script upload on 30002/30003, on a configurable loopback
+//! address so that tests can run several simulators side by side (127.0.0.2, 127.0.0.3, ...).
+//!
+//! Modules: [`arm`] joint dynamics and limits; [`robot`] the controller as a deterministic
+//! step function (virtual clock); [`program`] recognition and emulation of uploaded control
+//! programs; [`session`] one RTDE connection, sans-IO; [`outputs`] variable sources;
+//! [`registers`] the RTDE registers; [`dashboard`] the dashboard language; [`server`] sockets
+//! and threads; [`ticker`] the 500 Hz wall clock.
+
+pub mod arm;
+pub mod dashboard;
+pub mod outputs;
+pub mod program;
+pub mod registers;
+pub mod robot;
+pub mod server;
+pub mod session;
+pub mod ticker;
+pub mod world;
+
+pub use robot::Robot;
+pub use server::Server;

@@ -1,0 +1,103 @@
+//! The dashboard server's command language (port 29999), sans-IO: one line in, one line out.
+//!
+//! Replies end in `\n` only (ur_rtde does not strip `\r`) and use the real controller's exact
+//! words where clients compare them (`Stopped`, `Protective stop releasing`). Two commands
+//! exist only in the simulator, for tests: `sim stats` (counters as `key=value` pairs) and
+//! `sim protective stop` (injects a protective stop).
+
+use crate::robot::{RUNTIME_PLAYING, SAFETY_PROTECTIVE_STOP};
+use crate::world::World;
+
+/// The greeting sent on connect.
+pub const GREETING: &str = "Connected: Universal Robots Dashboard Server";
+
+/// What to send back, and whether to close afterwards.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Reply {
+    /// The reply line, without its `\n`.
+    pub line: String,
+    /// Close the connection after sending.
+    pub close: bool,
+}
+
+fn line(text: impl Into<String>) -> Reply {
+    Reply {
+        line: text.into(),
+        close: false,
+    }
+}
+
+/// Answers one command line.
+pub fn answer(command: &str, world: &mut World) -> Reply {
+    let robot = &mut world.robot;
+    let [major, minor, bugfix, build] = robot.config().version;
+    let cmd = command.trim();
+    match cmd {
+        "PolyscopeVersion" => line(format!(
+            "URSoftware {major}.{minor}.{bugfix}.{build} (Mar 22 2021)"
+        )),
+        "version" => line(format!("Version: {major}.{minor}.{bugfix}.{build}")),
+        "get serial number" => line(robot.config().serial_number.clone()),
+        "get robot model" => line("UR5"),
+        "is in remote control" => line("true"),
+        "robotmode" => line("Robotmode: RUNNING"),
+        "safetymode" | "safetystatus" => {
+            let word = if robot.safety_mode() == SAFETY_PROTECTIVE_STOP {
+                "PROTECTIVE_STOP"
+            } else {
+                "NORMAL"
+            };
+            let prefix = if cmd == "safetymode" {
+                "Safetymode"
+            } else {
+                "Safetystatus"
+            };
+            line(format!("{prefix}: {word}"))
+        }
+        "programState" => match robot.program() {
+            Some(p) => line(format!("PLAYING {}", p.name())),
+            None => line("STOPPED <unnamed>"),
+        },
+        "running" => line(format!(
+            "Program running: {}",
+            robot.runtime_state() == RUNTIME_PLAYING
+        )),
+        "get loaded program" => match robot.program() {
+            Some(p) => line(format!("Loaded program: {}", p.name())),
+            None => line("No program loaded"),
+        },
+        "stop" => {
+            robot.stop_program();
+            line("Stopped")
+        }
+        "pause" => line("Failed to execute: pause"),
+        "play" => line("Failed to execute: play"),
+        "unlock protective stop" => {
+            robot.unlock_protective_stop();
+            line("Protective stop releasing")
+        }
+        "close safety popup" => line("closing safety popup"),
+        "close popup" => line("closing popup"),
+        "power on" => line("Powering on"),
+        "power off" => line("Powering off"),
+        "brake release" => line("Brake releasing"),
+        "quit" => Reply {
+            line: "Disconnected".to_owned(),
+            close: true,
+        },
+        "sim stats" => {
+            let c = robot.counters();
+            line(format!(
+                "targets={} violations={} protective_stops={} watchdog_stops={} scripts_refused={} programs_started={} targets_dropped={} tick={}",
+                c.targets, c.violations, c.protective_stops, c.watchdog_stops, c.scripts_refused,
+                c.programs_started, c.targets_dropped, robot.tick()
+            ))
+        }
+        "sim protective stop" => {
+            robot.protective_stop(None);
+            line("Protective stop injected")
+        }
+        _ if cmd.starts_with("popup ") => line("showing popup"),
+        _ => line(format!("could not understand: '{cmd}'")),
+    }
+}

@@ -1,0 +1,318 @@
+//! The simulated UR5e controller as a deterministic step function.
+//!
+//! Owns everything a client can observe: the arm, the registers, the robot, safety and runtime
+//! modes, the running control program and the counters the tests read. [`Robot::step`]
+//! advances exactly one control period; the real-time server calls it at 500 Hz on a wall
+//! clock, tests and evaluation call it on a virtual clock. Given the same inputs in the same
+//! ticks, two robots produce identical states.
+//!
+//! Invariants: a servo target reaches the arm only if it passed [`Arm::check_target`]; a
+//! refused one puts the robot in protective stop (safety mode 3), which only
+//! [`Robot::unlock_protective_stop`] clears; the program runs (runtime state 2) only after a
+//! recognised script was loaded and while the robot is not protective-stopped.
+
+use crate::arm::{Arm, TargetViolation, JOINTS};
+use crate::program::{cmd, state, ProgramKind, ScriptRefusal};
+use crate::registers::Registers;
+use lava_config::SimConfig;
+
+/// `robot_mode` RUNNING.
+pub const ROBOT_MODE_RUNNING: i32 = 7;
+/// `safety_mode` NORMAL.
+pub const SAFETY_NORMAL: i32 = 1;
+/// `safety_mode` PROTECTIVE_STOP.
+pub const SAFETY_PROTECTIVE_STOP: i32 = 3;
+/// `runtime_state` STOPPED.
+pub const RUNTIME_STOPPED: u32 = 1;
+/// `runtime_state` PLAYING.
+pub const RUNTIME_PLAYING: u32 = 2;
+
+/// One servoj target as a client sent it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoTarget {
+    /// Joint target, rad.
+    pub q: [f64; JOINTS],
+    /// servoj `t`, s.
+    pub t: f64,
+    /// Lookahead time, s.
+    pub lookahead: f64,
+    /// Gain.
+    pub gain: f64,
+}
+
+/// Targets that can arrive within one period (more are dropped and counted).
+const QUEUE: usize = 16;
+
+/// Counters for tests and the dashboard's `sim stats`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Servo targets received.
+    pub targets: u64,
+    /// Servo targets refused for breaking a limit.
+    pub violations: u64,
+    /// Protective stops.
+    pub protective_stops: u64,
+    /// Programs stopped by their watchdog.
+    pub watchdog_stops: u64,
+    /// Scripts refused.
+    pub scripts_refused: u64,
+    /// Programs started.
+    pub programs_started: u64,
+    /// Targets dropped because more than the queue arrived in one period.
+    pub targets_dropped: u64,
+}
+
+/// A running control program and its protocol state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Running {
+    kind: ProgramKind,
+    /// A one-shot command ran and waits for the client's clear.
+    awaiting_clear: bool,
+    /// Watchdog period in ticks, once set.
+    watchdog_ticks: Option<u64>,
+}
+
+/// The simulated controller.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    cfg: SimConfig,
+    tick: u64,
+    arm: Arm,
+    /// Registers (public: the RTDE sessions read and write them).
+    pub registers: Registers,
+    safety_mode: i32,
+    program: Option<Running>,
+    queue: [ServoTarget; QUEUE],
+    queued: usize,
+    counters: Counters,
+    last_violation: Option<TargetViolation>,
+}
+
+impl Robot {
+    /// A robot at home, running, safety normal, no program.
+    pub fn new(cfg: SimConfig) -> Robot {
+        let arm = Arm::new(&cfg);
+        let idle = ServoTarget {
+            q: cfg.home_q,
+            t: cfg.period_s,
+            lookahead: 0.1,
+            gain: 300.0,
+        };
+        Robot {
+            cfg,
+            tick: 0,
+            arm,
+            registers: Registers::default(),
+            safety_mode: SAFETY_NORMAL,
+            program: None,
+            queue: [idle; QUEUE],
+            queued: 0,
+            counters: Counters::default(),
+            last_violation: None,
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SimConfig {
+        &self.cfg
+    }
+    /// Ticks since start.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+    /// Seconds since start (the `timestamp` output).
+    pub fn time(&self) -> f64 {
+        self.tick as f64 * self.cfg.period_s
+    }
+    /// The arm.
+    pub fn arm(&self) -> &Arm {
+        &self.arm
+    }
+    /// `robot_mode`.
+    pub fn robot_mode(&self) -> i32 {
+        ROBOT_MODE_RUNNING
+    }
+    /// `safety_mode`.
+    pub fn safety_mode(&self) -> i32 {
+        self.safety_mode
+    }
+    /// `runtime_state`.
+    pub fn runtime_state(&self) -> u32 {
+        if self.program.is_some() {
+            RUNTIME_PLAYING
+        } else {
+            RUNTIME_STOPPED
+        }
+    }
+    /// The running program, if any.
+    pub fn program(&self) -> Option<ProgramKind> {
+        self.program.map(|p| p.kind)
+    }
+    /// The counters.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+    /// Why the last target was refused.
+    pub fn last_violation(&self) -> Option<TargetViolation> {
+        self.last_violation
+    }
+    /// `robot_status_bits`: bit 0 power on, bit 1 program running.
+    pub fn robot_status_bits(&self) -> u32 {
+        1 | (u32::from(self.program.is_some()) << 1)
+    }
+    /// `safety_status_bits`: bit 0 normal, bit 2 protective stopped.
+    pub fn safety_status_bits(&self) -> u32 {
+        if self.safety_mode == SAFETY_PROTECTIVE_STOP {
+            1 << 2
+        } else {
+            1
+        }
+    }
+
+    /// Loads a script: a recognised program starts (unless protective-stopped), anything else
+    /// is refused and the runtime state stays stopped.
+    pub fn load_script(&mut self, script: &str) -> Result<ProgramKind, ScriptRefusal> {
+        let kind = match crate::program::recognise(script) {
+            Ok(k) => k,
+            Err(e) => {
+                self.counters.scripts_refused += 1;
+                return Err(e);
+            }
+        };
+        if self.safety_mode != SAFETY_NORMAL {
+            self.counters.scripts_refused += 1;
+            return Err(ScriptRefusal::Unknown {
+                start: "(the robot is in protective stop: unlock it first)".to_owned(),
+            });
+        }
+        let watchdog_ticks = match kind {
+            ProgramKind::Lava(p) => Some(u64::from(p.watchdog_periods)),
+            ProgramKind::UrRtde => None,
+        };
+        self.program = Some(Running {
+            kind,
+            awaiting_clear: false,
+            watchdog_ticks,
+        });
+        self.registers.int_written_at[0] = self.tick;
+        self.registers.output.int[0] = state::READY;
+        self.counters.programs_started += 1;
+        Ok(kind)
+    }
+
+    /// Stops the running program (dashboard `stop`, a watchdog, stop script).
+    pub fn stop_program(&mut self) {
+        if self.program.take().is_some() {
+            self.arm.stop(self.stop_deceleration());
+        }
+        self.queued = 0;
+    }
+
+    /// Puts the robot in protective stop: the program ends, the arm brakes.
+    pub fn protective_stop(&mut self, why: Option<TargetViolation>) {
+        self.safety_mode = SAFETY_PROTECTIVE_STOP;
+        self.last_violation = why.or(self.last_violation);
+        self.counters.protective_stops += 1;
+        self.program = None;
+        self.queued = 0;
+        self.arm.stop(self.cfg.max_acceleration);
+    }
+
+    /// Dashboard `unlock protective stop`.
+    pub fn unlock_protective_stop(&mut self) {
+        self.safety_mode = SAFETY_NORMAL;
+    }
+
+    /// An input package wrote `input_int_register_0` (the watchdog's variable).
+    pub fn note_command_written(&mut self) {
+        self.registers.int_written_at[0] = self.tick;
+    }
+
+    /// Queues a servoj target that arrived in an input package; the program checks and applies
+    /// it in order on its next pass.
+    pub fn queue_servo_target(&mut self, target: ServoTarget) {
+        self.counters.targets += 1;
+        match self.queue.get_mut(self.queued) {
+            Some(slot) => {
+                *slot = target;
+                self.queued += 1;
+            }
+            None => self.counters.targets_dropped += 1,
+        }
+    }
+
+    /// Advances one control period: program pass, then arm dynamics.
+    pub fn step(&mut self) {
+        self.tick += 1;
+        self.program_pass();
+        self.arm.step();
+    }
+
+    fn stop_deceleration(&self) -> f64 {
+        match self.program.map(|p| p.kind) {
+            Some(ProgramKind::Lava(p)) => p.stop_deceleration,
+            _ => 4.0,
+        }
+    }
+
+    fn program_pass(&mut self) {
+        let Some(mut running) = self.program else {
+            self.queued = 0;
+            return;
+        };
+        if let Some(ticks) = running.watchdog_ticks {
+            if self.tick.saturating_sub(self.registers.int_written_at[0]) > ticks {
+                self.counters.watchdog_stops += 1;
+                self.stop_program();
+                return;
+            }
+        }
+        let command = self.registers.input.int[0];
+        let input = &self.registers.input;
+        let out = &mut self.registers.output;
+        match command {
+            cmd::NONE => {
+                running.awaiting_clear = false;
+                out.int[0] = state::READY;
+            }
+            cmd::STOP_SCRIPT => {
+                self.stop_program();
+                return;
+            }
+            c if cmd::STREAMING.contains(&c) => out.int[0] = state::READY,
+            _ if running.awaiting_clear => {}
+            cmd::SERVO_STOP => {
+                self.arm.stop(input.double[0]);
+                running.awaiting_clear = true;
+                out.int[0] = state::DONE;
+            }
+            cmd::SET_WATCHDOG => {
+                let f = input.double[0];
+                running.watchdog_ticks = (f.is_finite() && f > 0.0)
+                    .then(|| (1.0 / (f * self.cfg.period_s)).ceil() as u64);
+                running.awaiting_clear = true;
+                out.int[0] = state::DONE;
+            }
+            _ => {
+                // A command this simulator does not emulate completes at once.
+                running.awaiting_clear = true;
+                out.int[0] = state::DONE;
+            }
+        }
+        self.program = Some(running);
+        self.apply_servo_queue();
+    }
+
+    fn apply_servo_queue(&mut self) {
+        let queued = std::mem::take(&mut self.queued);
+        let queue = self.queue;
+        for target in queue.iter().take(queued) {
+            if let Err(v) = self.arm.check_target(&target.q, target.t) {
+                self.counters.violations += 1;
+                self.protective_stop(Some(v));
+                return;
+            }
+            self.arm.servo(target.q, target.t, target.lookahead);
+        }
+    }
+}
