@@ -44,7 +44,9 @@ impl BowlPose {
 
     /// Whether every field is finite.
     pub fn is_finite(&self) -> bool {
-        [self.x, self.y, self.z, self.yaw].iter().all(|v| v.is_finite())
+        [self.x, self.y, self.z, self.yaw]
+            .iter()
+            .all(|v| v.is_finite())
     }
 
     /// Largest position (m) or yaw (rad) difference to `other`.

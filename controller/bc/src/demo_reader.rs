@@ -134,7 +134,11 @@ pub fn load_demo_set(manifest_path: &Path) -> Result<DemoSet, DemoError> {
         let (times, joints) = read_demo_csv(&path)?;
         let group = families.entry(entry.meta.family).or_default();
         if let Some(first) = group.first() {
-            let diff = first.entry.meta.bowl_pose.max_difference(&entry.meta.bowl_pose);
+            let diff = first
+                .entry
+                .meta
+                .bowl_pose
+                .max_difference(&entry.meta.bowl_pose);
             if diff > BOWL_POSE_TOLERANCE {
                 return Err(DemoError::BadEntry {
                     file: manifest_path.to_path_buf(),

@@ -32,7 +32,11 @@ pub struct DemoWriter {
 
 impl DemoWriter {
     /// Start `file_name` (relative to the manifest directory) for `meta`.
-    pub fn create(manifest: &Path, file_name: &Path, meta: DemoMetadata) -> Result<Self, DemoError> {
+    pub fn create(
+        manifest: &Path,
+        file_name: &Path,
+        meta: DemoMetadata,
+    ) -> Result<Self, DemoError> {
         let dir = manifest.parent().unwrap_or_else(|| Path::new("."));
         let target = dir.join(file_name);
         let partial = partial_path(&target);

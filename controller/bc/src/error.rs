@@ -4,10 +4,10 @@
 //! files, lines and samples) and adds the path of outputs it failed to write.
 
 use crate::demo_error::DemoError;
+use crate::family::TrajectoryFamily;
 use crate::library::LibraryError;
 use crate::planner::PlanError;
 use crate::weiszfeld::MedianError;
-use crate::family::TrajectoryFamily;
 use lava_kinematics::IkError;
 use std::io;
 use std::path::PathBuf;

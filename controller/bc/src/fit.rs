@@ -131,7 +131,10 @@ fn trimmed_duration(demo: &Demonstration, trim: Option<TrimConfig>) -> f64 {
         Some(t) => trim_rest(&demo.times, &demo.joints, t.window, t.min_speed, t.fraction),
         None => 0..demo.times.len(),
     };
-    match (demo.times.get(range.start), range.end.checked_sub(1).and_then(|e| demo.times.get(e))) {
+    match (
+        demo.times.get(range.start),
+        range.end.checked_sub(1).and_then(|e| demo.times.get(e)),
+    ) {
         (Some(a), Some(b)) if b > a => b - a,
         _ => demo.duration(),
     }
@@ -157,19 +160,36 @@ pub fn fit_family(
             q
         })
         .collect();
-    let bowl_pose = demos.first().map(|d| d.entry.meta.bowl_pose).unwrap_or_default();
+    let bowl_pose = demos
+        .first()
+        .map(|d| d.entry.meta.bowl_pose)
+        .unwrap_or_default();
     let bowl_inv = bowl_pose.to_isometry().inverse();
     let arm = Ur5e::with_tool(cfg.tool.to_isometry());
     let tip_in_bowl = joints
         .iter()
         .map(|q| TipPose::from_isometry(&(bowl_inv * arm.tool_pose(q))))
         .collect();
-    let duration_s = median_of(&mut demos.iter().map(|d| trimmed_duration(d, cfg.trim)).collect::<Vec<_>>());
-    let food_depth_m = median_of(&mut demos.iter().map(|d| d.entry.meta.food_depth_m).collect::<Vec<_>>());
+    let duration_s = median_of(
+        &mut demos
+            .iter()
+            .map(|d| trimmed_duration(d, cfg.trim))
+            .collect::<Vec<_>>(),
+    );
+    let food_depth_m = median_of(
+        &mut demos
+            .iter()
+            .map(|d| d.entry.meta.food_depth_m)
+            .collect::<Vec<_>>(),
+    );
     let rms_distance_per_demo = data
         .chunks_exact(dim)
         .map(|row| {
-            let ss: f64 = row.iter().zip(&result.median).map(|(a, b)| (a - b) * (a - b)).sum();
+            let ss: f64 = row
+                .iter()
+                .zip(&result.median)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
             (ss / n as f64).sqrt()
         })
         .collect();
@@ -202,7 +222,10 @@ pub fn fit_family(
 }
 
 /// Fit every family of an already loaded demo set (nothing is written).
-pub fn fit_demo_set(set: &DemoSet, cfg: &FitConfig) -> Result<(TrajectoryLibrary, FitReport), BcError> {
+pub fn fit_demo_set(
+    set: &DemoSet,
+    cfg: &FitConfig,
+) -> Result<(TrajectoryLibrary, FitReport), BcError> {
     let mut library = TrajectoryLibrary {
         version: LIBRARY_VERSION,
         samples: cfg.samples.max(2),

@@ -52,7 +52,10 @@ impl TipPose {
 
     fn is_valid(&self) -> bool {
         let n: f64 = self.rotation_xyzw.iter().map(|v| v * v).sum();
-        self.position.iter().chain(&self.rotation_xyzw).all(|v| v.is_finite())
+        self.position
+            .iter()
+            .chain(&self.rotation_xyzw)
+            .all(|v| v.is_finite())
             && (n.sqrt() - 1.0).abs() < 1e-6
     }
 }
@@ -182,7 +185,10 @@ impl TrajectoryLibrary {
                 return Err(format!("{}: non-finite joint value", f.family));
             }
             if let Some(i) = f.tip_in_bowl.iter().position(|p| !p.is_valid()) {
-                return Err(format!("{}: tip pose {i} is not finite or not unit", f.family));
+                return Err(format!(
+                    "{}: tip pose {i} is not finite or not unit",
+                    f.family
+                ));
             }
             if !(f.duration_s.is_finite() && f.duration_s > 0.0) {
                 return Err(format!("{}: duration_s must be > 0", f.family));

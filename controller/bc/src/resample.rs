@@ -44,7 +44,10 @@ pub fn trim_rest(
         return 0..n;
     }
     let speed = |i: usize| -> f64 {
-        let (a, b) = (i.saturating_sub(window / 2), (i + window.div_ceil(2)).min(n - 1));
+        let (a, b) = (
+            i.saturating_sub(window / 2),
+            (i + window.div_ceil(2)).min(n - 1),
+        );
         let (Some(ta), Some(tb), Some(qa), Some(qb)) =
             (times.get(a), times.get(b), joints.get(a), joints.get(b))
         else {

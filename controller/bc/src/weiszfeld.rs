@@ -100,7 +100,10 @@ pub fn geometric_median(
         });
     }
     let n = data.len() / dim;
-    if let Some(point) = data.chunks_exact(dim).position(|p| p.iter().any(|v| !v.is_finite())) {
+    if let Some(point) = data
+        .chunks_exact(dim)
+        .position(|p| p.iter().any(|v| !v.is_finite()))
+    {
         return Err(MedianError::NonFinite { point });
     }
     let mut x = vec![0.0; dim];

@@ -267,6 +267,11 @@ impl Robot {
                 return;
             }
         }
+        // Targets that arrived before this pass's command belong to the stream it may end.
+        self.apply_servo_queue();
+        if self.program.is_none() {
+            return;
+        }
         let command = self.registers.input.int[0];
         let input = &self.registers.input;
         let out = &mut self.registers.output;
@@ -300,7 +305,6 @@ impl Robot {
             }
         }
         self.program = Some(running);
-        self.apply_servo_queue();
     }
 
     fn apply_servo_queue(&mut self) {

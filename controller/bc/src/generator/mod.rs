@@ -180,7 +180,11 @@ pub fn generate_family(
 }
 
 /// Generate `per_family` demos of every family into `out_dir` (+ `manifest.toml`).
-pub fn generate_demos(out_dir: &Path, seed: u64, per_family: usize) -> Result<GenerateReport, BcError> {
+pub fn generate_demos(
+    out_dir: &Path,
+    seed: u64,
+    per_family: usize,
+) -> Result<GenerateReport, BcError> {
     generate_demos_with(out_dir, seed, per_family, &GeneratorConfig::default())
 }
 

@@ -99,7 +99,10 @@ pub fn align_tip_path(
     let poses = (0..n)
         .map(|i| {
             let p = path.at(duration * i as f64 / (n - 1) as f64);
-            Isometry3::from_parts(Translation3::from(p.position), spoon_orientation(p.yaw, p.pitch))
+            Isometry3::from_parts(
+                Translation3::from(p.position),
+                spoon_orientation(p.yaw, p.pitch),
+            )
         })
         .collect();
     Ok((poses, duration))

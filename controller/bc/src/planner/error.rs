@@ -34,7 +34,9 @@ pub enum SampleFault {
 impl From<IkError> for SampleFault {
     fn from(e: IkError) -> Self {
         match e {
-            IkError::WristSingularity { .. } | IkError::ShoulderSingularity { .. } => Self::Singular(e),
+            IkError::WristSingularity { .. } | IkError::ShoulderSingularity { .. } => {
+                Self::Singular(e)
+            }
             IkError::OutOfJointLimits { .. } => Self::JointLimit(e),
             IkError::Unreachable { .. } | IkError::NonFinitePose => Self::Unreachable(e),
         }

@@ -60,7 +60,8 @@ pub fn primitive_tip_path(
                 });
             }
             let family = family_path(TrajectoryFamily::WallGuidedScoop)?;
-            let poses: Vec<Isometry3<f64>> = family.tip_in_bowl.iter().map(|p| p.to_isometry()).collect();
+            let poses: Vec<Isometry3<f64>> =
+                family.tip_in_bowl.iter().map(|p| p.to_isometry()).collect();
             let z_min = poses
                 .iter()
                 .map(|p| p.translation.z)

@@ -35,7 +35,11 @@ pub struct PlannedTrajectory {
 #[inline]
 pub(crate) fn velocity_coefficients(p0: f64, p1: f64, m0: f64, m1: f64, h: f64) -> (f64, f64, f64) {
     let slope = 6.0 * (p1 - p0) / h;
-    (-slope + 3.0 * m0 + 3.0 * m1, slope - 4.0 * m0 - 2.0 * m1, m0)
+    (
+        -slope + 3.0 * m0 + 3.0 * m1,
+        slope - 4.0 * m0 - 2.0 * m1,
+        m0,
+    )
 }
 
 /// Exact max |velocity| and |acceleration| of one Hermite segment (one joint).
@@ -116,8 +120,10 @@ impl PlannedTrajectory {
         self.positions.clear();
         self.tangents.clear();
         self.times.extend_from_slice(times.get(..n).unwrap_or(&[]));
-        self.positions.extend_from_slice(positions.get(..n).unwrap_or(&[]));
-        self.tangents.extend_from_slice(tangents.get(..n).unwrap_or(&[]));
+        self.positions
+            .extend_from_slice(positions.get(..n).unwrap_or(&[]));
+        self.tangents
+            .extend_from_slice(tangents.get(..n).unwrap_or(&[]));
         Ok(())
     }
 
@@ -162,7 +168,11 @@ impl PlannedTrajectory {
         if t >= last_t {
             return hold(n - 1);
         }
-        let i = self.times.partition_point(|&x| x <= t).saturating_sub(1).min(n - 2);
+        let i = self
+            .times
+            .partition_point(|&x| x <= t)
+            .saturating_sub(1)
+            .min(n - 2);
         let (Some(&t0), Some(&t1), Some(p0), Some(p1), Some(m0), Some(m1)) = (
             self.times.get(i),
             self.times.get(i + 1),

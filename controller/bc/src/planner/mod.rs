@@ -1,0 +1,302 @@
+//! From primitive parameters and the current joints to a timed joint trajectory.
+//!
+//! Owns [`Planner`], [`PlannerConfig`] and [`PlanSummary`]. Pipeline:
+//! 1. [`path_transform`]: the family's nominal spoon-tip path (bowl frame),
+//!    transformed by the primitive's parameters;
+//! 2. bowl frame → base frame → flange, IK at every sample, nearest to the
+//!    previous sample (the first nearest to the current joints); each sample
+//!    is checked for reachability, wrist singularity, joint limits and a
+//!    maximum joint jump — the first failure is returned naming the sample;
+//! 3. a joint-space minimum-jerk transit from the current joints to the first
+//!    sample (it ends above the bowl: every path starts at hover height);
+//! 4. [`time_scaling`]: each part keeps its nominal timing and is slowed
+//!    uniformly until the exact velocity and acceleration maxima of its cubic
+//!    Hermite interpolant are within the limits;
+//! 5. the knots are copied into a [`PlannedTrajectory`] whose capacity was
+//!    fixed at construction ([`Planner::new_buffer`]).
+//!
+//! Invariants: planning into a buffer either succeeds completely or leaves
+//! the buffer as it was; sampling the result never allocates.
+
+pub mod align_path;
+pub mod error;
+pub mod path_transform;
+pub mod primitive;
+pub mod time_scaling;
+pub mod trajectory;
+
+use crate::bowl::{BowlGeometry, BowlPose};
+use crate::library::TrajectoryLibrary;
+use crate::spoon::SpoonTool;
+use crate::waypoint_path::min_jerk;
+use align_path::AlignConfig;
+pub use error::{PlanError, SampleFault};
+use lava_kinematics::{JointLimits, Ur5e};
+use path_transform::primitive_tip_path;
+pub use primitive::{align_angle, Primitive};
+use time_scaling::{hermite_tangents, scale_to_limits};
+pub use trajectory::{JointSample, PlannedTrajectory};
+
+/// Planner settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerConfig {
+    /// Bowl pose in the base frame now.
+    pub bowl_pose: BowlPose,
+    /// Bowl shape.
+    pub bowl: BowlGeometry,
+    /// Spoon tip on the arm now.
+    pub tool: SpoonTool,
+    /// Joint position limits.
+    pub joint_limits: JointLimits,
+    /// Joint velocity limits (rad/s).
+    pub max_velocity: [f64; 6],
+    /// Joint acceleration limits (rad/s²).
+    pub max_acceleration: [f64; 6],
+    /// Largest joint change between consecutive path samples (rad).
+    pub max_joint_jump: f64,
+    /// Knots of the transit from the current joints to the path start.
+    pub transit_samples: usize,
+    /// Wall-guided scoop: the spoon touches down this far short of the target (m).
+    pub touchdown_behind: f64,
+    /// Align primitive geometry.
+    pub align: AlignConfig,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            bowl_pose: BowlPose::default(),
+            bowl: BowlGeometry::default(),
+            tool: SpoonTool::default(),
+            joint_limits: JointLimits::UR5E,
+            // Well inside the UR5e's 180 °/s: the spoon works next to a person.
+            max_velocity: [1.0; 6],
+            max_acceleration: [2.5; 6],
+            max_joint_jump: 0.2,
+            transit_samples: 60,
+            touchdown_behind: 0.015,
+            align: AlignConfig::default(),
+        }
+    }
+}
+
+/// What a successful plan looks like.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanSummary {
+    /// Total duration (s).
+    pub duration: f64,
+    /// Knots written.
+    pub knots: usize,
+    /// Samples of the primitive's tip path.
+    pub path_samples: usize,
+    /// Duration of the transit part (s; 0 if none).
+    pub transit_duration: f64,
+    /// Slow-down factor applied to the primitive part.
+    pub primitive_time_scale: f64,
+    /// Exact maximum joint speed (rad/s).
+    pub max_velocity: f64,
+    /// Exact maximum joint acceleration (rad/s²).
+    pub max_acceleration: f64,
+}
+
+/// Plans primitives against one trajectory library.
+#[derive(Debug, Clone)]
+pub struct Planner {
+    library: TrajectoryLibrary,
+    cfg: PlannerConfig,
+    arm: Ur5e,
+}
+
+impl Planner {
+    /// A planner; refuses non-positive limits.
+    pub fn new(library: TrajectoryLibrary, cfg: PlannerConfig) -> Result<Self, PlanError> {
+        let positive = |v: &[f64; 6]| v.iter().all(|x| x.is_finite() && *x > 0.0);
+        if !positive(&cfg.max_velocity) {
+            return Err(PlanError::BadConfig("max_velocity must be positive"));
+        }
+        if !positive(&cfg.max_acceleration) {
+            return Err(PlanError::BadConfig("max_acceleration must be positive"));
+        }
+        if !(cfg.max_joint_jump.is_finite() && cfg.max_joint_jump > 0.0) {
+            return Err(PlanError::BadConfig("max_joint_jump must be positive"));
+        }
+        let arm = Ur5e {
+            tool: cfg.tool.to_isometry(),
+            limits: cfg.joint_limits,
+            ..Ur5e::default()
+        };
+        Ok(Self { library, cfg, arm })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.cfg
+    }
+
+    /// The library.
+    pub fn library(&self) -> &TrajectoryLibrary {
+        &self.library
+    }
+
+    /// Knots the longest plan can need.
+    pub fn required_capacity(&self) -> usize {
+        self.library.samples.max(self.cfg.align.samples).max(2) + self.cfg.transit_samples.max(2)
+    }
+
+    /// A buffer large enough for any plan of this planner.
+    pub fn new_buffer(&self) -> PlannedTrajectory {
+        PlannedTrajectory::with_capacity(self.required_capacity())
+    }
+
+    /// Plan into a fresh buffer.
+    pub fn plan(
+        &self,
+        primitive: &Primitive,
+        current: &[f64; 6],
+    ) -> Result<PlannedTrajectory, PlanError> {
+        let mut out = self.new_buffer();
+        self.plan_into(primitive, current, &mut out)?;
+        Ok(out)
+    }
+
+    /// Plan into `out`; on error `out` is left unchanged.
+    pub fn plan_into(
+        &self,
+        primitive: &Primitive,
+        current: &[f64; 6],
+        out: &mut PlannedTrajectory,
+    ) -> Result<PlanSummary, PlanError> {
+        if current.iter().any(|v| !v.is_finite()) {
+            return Err(PlanError::InvalidStart("non-finite joint value"));
+        }
+        if !self.cfg.joint_limits.contains(current) {
+            return Err(PlanError::InvalidStart("outside the joint limits"));
+        }
+        let (tips, nominal_duration) = primitive_tip_path(&self.library, &self.cfg, primitive)?;
+        let path = self.solve_path(&tips, current)?;
+        let n = path.len();
+
+        // Primitive part: nominal timing, then uniform slow-down.
+        let mut times: Vec<f64> = (0..n)
+            .map(|i| nominal_duration.max(1e-3) * i as f64 / (n.max(2) - 1) as f64)
+            .collect();
+        let mut tangents = Vec::with_capacity(n);
+        hermite_tangents(&times, &path, &mut tangents);
+        let k = scale_to_limits(
+            &mut times,
+            &path,
+            &mut tangents,
+            &self.cfg.max_velocity,
+            &self.cfg.max_acceleration,
+        );
+
+        // Transit part from the current joints.
+        let first = path.first().copied().unwrap_or(*current);
+        let (mut all_t, mut all_q, mut all_m) = self.transit(current, &first);
+        let offset = all_t.last().copied().unwrap_or(0.0);
+        let transit_duration = offset;
+        let skip = usize::from(!all_t.is_empty());
+        all_t.extend(times.iter().skip(skip).map(|t| t + offset));
+        all_q.extend(path.iter().skip(skip));
+        all_m.extend(tangents.iter().skip(skip));
+        out.fill(&all_t, &all_q, &all_m)?;
+        let (v, a) = out.bounds();
+        Ok(PlanSummary {
+            duration: out.duration(),
+            knots: out.len(),
+            path_samples: n,
+            transit_duration,
+            primitive_time_scale: k,
+            max_velocity: v.iter().fold(0.0, |m, x| m.max(*x)),
+            max_acceleration: a.iter().fold(0.0, |m, x| m.max(*x)),
+        })
+    }
+
+    /// IK along the path with reachability and continuity checks.
+    fn solve_path(
+        &self,
+        tips: &[nalgebra::Isometry3<f64>],
+        current: &[f64; 6],
+    ) -> Result<Vec<[f64; 6]>, PlanError> {
+        let base_t_bowl = self.cfg.bowl_pose.to_isometry();
+        let mut path = Vec::with_capacity(tips.len());
+        let mut previous = *current;
+        for (index, tip) in tips.iter().enumerate() {
+            let q = self
+                .arm
+                .inverse_tool(&(base_t_bowl * tip), &previous)
+                .map_err(|e| PlanError::Sample {
+                    index,
+                    fault: e.into(),
+                })?;
+            if index > 0 {
+                let (joint, jump) = q
+                    .iter()
+                    .zip(&previous)
+                    .map(|(a, b)| (a - b).abs())
+                    .enumerate()
+                    .fold(
+                        (0, 0.0),
+                        |best, (j, d)| if d > best.1 { (j, d) } else { best },
+                    );
+                if jump > self.cfg.max_joint_jump {
+                    return Err(PlanError::Sample {
+                        index,
+                        fault: SampleFault::Discontinuity {
+                            joint,
+                            jump,
+                            limit: self.cfg.max_joint_jump,
+                        },
+                    });
+                }
+            }
+            path.push(q);
+            previous = q;
+        }
+        Ok(path)
+    }
+
+    /// Minimum-jerk joint-space transit knots (empty when already there).
+    fn transit(&self, from: &[f64; 6], to: &[f64; 6]) -> (Vec<f64>, Vec<[f64; 6]>, Vec<[f64; 6]>) {
+        let cap = self.required_capacity();
+        let (mut t, mut q, mut m) = (
+            Vec::with_capacity(cap),
+            Vec::with_capacity(cap),
+            Vec::with_capacity(cap),
+        );
+        let delta: Vec<f64> = to.iter().zip(from).map(|(b, a)| b - a).collect();
+        if delta.iter().all(|d| d.abs() < 1e-9) {
+            return (t, q, m);
+        }
+        // Minimum-jerk peaks: speed 1.875 Δ/T, acceleration 5.774 Δ/T².
+        let mut duration: f64 = 0.3;
+        for (j, d) in delta.iter().enumerate() {
+            let (v, a) = (self.cfg.max_velocity[j], self.cfg.max_acceleration[j]);
+            duration = duration
+                .max(1.875 * d.abs() / v)
+                .max((5.774 * d.abs() / a).sqrt());
+        }
+        let n = self.cfg.transit_samples.max(2);
+        for i in 0..n {
+            let s = min_jerk(i as f64 / (n - 1) as f64);
+            let mut p = *from;
+            for (pj, d) in p.iter_mut().zip(&delta) {
+                *pj += d * s;
+            }
+            t.push(duration * i as f64 / (n - 1) as f64);
+            q.push(p);
+        }
+        if let Some(last) = q.last_mut() {
+            *last = *to;
+        }
+        hermite_tangents(&t, &q, &mut m);
+        scale_to_limits(
+            &mut t,
+            &q,
+            &mut m,
+            &self.cfg.max_velocity,
+            &self.cfg.max_acceleration,
+        );
+        (t, q, m)
+    }
+}

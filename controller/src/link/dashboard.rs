@@ -1,0 +1,93 @@
+//! A minimal client of the dashboard server (port 29999): one command line out, one reply line
+//! in, with a timeout.
+
+use crate::link::error::LinkError;
+use std::io::{BufRead, BufReader, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::time::Duration;
+
+const WHAT: &str = "dashboard";
+
+/// A connected dashboard client.
+#[derive(Debug)]
+pub struct Dashboard {
+    reader: BufReader<TcpStream>,
+    writer: TcpStream,
+    greeting: String,
+}
+
+impl Dashboard {
+    /// Connects and reads the greeting line.
+    pub fn connect(addr: SocketAddr, timeout: Duration) -> Result<Dashboard, LinkError> {
+        let stream =
+            TcpStream::connect_timeout(&addr, timeout).map_err(|source| LinkError::Connect {
+                what: WHAT,
+                addr: addr.to_string(),
+                source,
+            })?;
+        stream
+            .set_read_timeout(Some(timeout))
+            .map_err(|source| LinkError::Io { what: WHAT, source })?;
+        let writer = stream
+            .try_clone()
+            .map_err(|source| LinkError::Io { what: WHAT, source })?;
+        let mut d = Dashboard {
+            reader: BufReader::new(stream),
+            writer,
+            greeting: String::new(),
+        };
+        d.greeting = d.read_line("dashboard greeting")?;
+        Ok(d)
+    }
+
+    /// The greeting the server sent.
+    pub fn greeting(&self) -> &str {
+        &self.greeting
+    }
+
+    /// Sends one command and returns the reply line (without its newline).
+    pub fn command(&mut self, command: &str) -> Result<String, LinkError> {
+        writeln!(self.writer, "{command}")
+            .map_err(|source| LinkError::Io { what: WHAT, source })?;
+        self.read_line("dashboard reply")
+    }
+
+    /// `unlock protective stop`.
+    pub fn unlock_protective_stop(&mut self) -> Result<(), LinkError> {
+        let reply = self.command("unlock protective stop")?;
+        if reply.starts_with("Protective stop releasing") {
+            Ok(())
+        } else {
+            Err(LinkError::UnexpectedReply {
+                request: "unlock protective stop",
+                got: reply,
+            })
+        }
+    }
+
+    fn read_line(&mut self, waiting_for: &'static str) -> Result<String, LinkError> {
+        let mut line = String::new();
+        match self.reader.read_line(&mut line) {
+            Ok(0) => Err(LinkError::Closed { what: WHAT }),
+            Ok(_) => Ok(line.trim_end_matches(['\r', '\n']).to_owned()),
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                ) =>
+            {
+                Err(LinkError::Timeout {
+                    waiting_for,
+                    timeout: self
+                        .reader
+                        .get_ref()
+                        .read_timeout()
+                        .ok()
+                        .flatten()
+                        .unwrap_or_default(),
+                })
+            }
+            Err(source) => Err(LinkError::Io { what: WHAT, source }),
+        }
+    }
+}

@@ -1,0 +1,97 @@
+//! The robot link: everything the controller says to a UR controller (or `lava-sim`).
+//!
+//! - [`rtde_client`]: the RTDE client (set-up, non-blocking state reads, servo writes);
+//! - [`dashboard`]: the dashboard client (port 29999);
+//! - [`control_program`]: the URScript control program template and its upload;
+//! - [`servo`]: the servo input recipe and command packing;
+//! - [`state`]: the robot state and its output recipe;
+//! - [`error`]: [`LinkError`].
+//!
+//! [`RobotLink::open`] does the whole start-up in order: RTDE set-up and start, dashboard,
+//! control program upload, then waits until the program runs and reports ready.
+
+pub mod control_program;
+pub mod dashboard;
+pub mod error;
+pub mod rtde_client;
+pub mod servo;
+pub mod state;
+
+pub use dashboard::Dashboard;
+pub use error::LinkError;
+pub use rtde_client::{PollReport, RtdeClient};
+pub use servo::ServoCommand;
+pub use state::RobotState;
+
+use lava_config::ControllerConfig;
+use std::net::SocketAddr;
+use std::time::Duration;
+
+/// How long the control program may take to report ready after upload.
+pub const PROGRAM_START_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// A robot with LAVA's control program running.
+#[derive(Debug)]
+pub struct RobotLink {
+    /// The RTDE client.
+    pub rtde: RtdeClient,
+    /// The dashboard client.
+    pub dashboard: Dashboard,
+}
+
+impl RobotLink {
+    /// Connects, uploads the control program and waits until it is ready.
+    pub fn open(cfg: &ControllerConfig) -> Result<RobotLink, LinkError> {
+        let r = &cfg.robot;
+        let addr = |port| SocketAddr::from((r.host, port));
+        let frequency = 1.0 / cfg.servo.period_s;
+        let mut rtde = RtdeClient::connect(addr(r.rtde_port), r.timeout, frequency)?;
+        rtde.set_stop_deceleration(cfg.servo.stop_deceleration);
+        let mut dashboard = Dashboard::connect(addr(r.dashboard_port), r.timeout)?;
+        rtde.wait_for(r.timeout, "first state package", None, |_| true)?;
+        if rtde.state().runtime_state == state::RUNTIME_PLAYING {
+            tracing::warn!("a program is already running on the robot: stopping it");
+            dashboard.command("stop")?;
+            rtde.wait_for(r.timeout, "program to stop", None, |s| {
+                s.runtime_state != state::RUNTIME_PLAYING
+            })?;
+        }
+        rtde.send_command(servo::command::NONE, 0.0)?;
+        let script = control_program::render(&cfg.servo);
+        let mut upload = control_program::upload(addr(r.script_port), &script, r.timeout)?;
+        let none = Some(servo::command::NONE);
+        let started = rtde.wait_for(PROGRAM_START_TIMEOUT, "control program ready", none, |s| {
+            s.runtime_state == state::RUNTIME_PLAYING && s.program_state == 1
+        });
+        match started {
+            Ok(()) => Ok(RobotLink { rtde, dashboard }),
+            Err(LinkError::Timeout { .. }) => Err(LinkError::ProgramNotStarted {
+                timeout: PROGRAM_START_TIMEOUT,
+                reason: upload.reply().unwrap_or_else(|| {
+                    let s = rtde.state();
+                    format!(
+                        "runtime_state {}, safety_mode {}, program register {}",
+                        s.runtime_state, s.safety_mode, s.program_state
+                    )
+                }),
+            }),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Stops the control program: servo stop, then stop script; waits until it has ended.
+    pub fn close(mut self, timeout: Duration) -> Result<(), LinkError> {
+        use servo::command::{NONE, SERVO_STOP, STOP_SCRIPT};
+        self.rtde
+            .wait_for(timeout, "servo stop done", Some(SERVO_STOP), |s| {
+                s.program_state == 2 || !s.is_operational()
+            })?;
+        self.rtde.wait_for(timeout, "clear", Some(NONE), |s| {
+            s.program_state == 1 || !s.is_operational()
+        })?;
+        self.rtde
+            .wait_for(timeout, "program end", Some(STOP_SCRIPT), |s| {
+                s.runtime_state != state::RUNTIME_PLAYING
+            })
+    }
+}

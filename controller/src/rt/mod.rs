@@ -1,0 +1,3 @@
+//! Real-time support: the monotonic clock and absolute-time sleeping.
+
+pub mod clock;
