@@ -2,8 +2,10 @@
 //! given time and counts late and missed cycles — the link check a user runs first.
 //!
 //! The loop wakes at absolute deadlines; a cycle is *late* when it wakes more than half a
-//! period after its deadline, and *missed* when it wakes after the next deadline (that
-//! deadline's target is then skipped, never sent twice).
+//! period after its deadline, and a deadline is *missed* when the loop wakes after the next
+//! one. The trajectory's clock advances one period per target sent, never per deadline: after
+//! a miss the motion is delayed, not made to jump, so the targets the arm sees always respect
+//! the speed and acceleration of the planned motion.
 
 use crate::link::{LinkError, RobotLink, ServoCommand};
 use crate::rt::clock;
@@ -64,9 +66,10 @@ fn stream(
     let mut report = ServoTestReport::default();
     let start = clock::now_ns() + period_ns;
     let mut k = 0u64;
+    let mut cycle = 0u64;
     let lag_cycles = ((cfg.servo.lookahead_time / cfg.servo.period_s) as u64).max(1);
     while k < total {
-        let deadline = start + k * period_ns;
+        let deadline = start + cycle * period_ns;
         clock::sleep_until_ns(deadline);
         let woke = clock::now_ns();
         let late_ns = woke.saturating_sub(deadline);
@@ -76,7 +79,7 @@ fn stream(
         }
         let behind = late_ns / period_ns;
         report.missed += behind;
-        k += behind;
+        cycle += behind + 1;
         link.rtde.poll()?;
         link.rtde
             .check_fresh(std::time::Instant::now(), cfg.robot.stale_after)?;

@@ -12,7 +12,7 @@ fn library_round_trips_and_refuses_other_versions() {
     let path = dir.path().join("library.json");
     lib.save(&path).unwrap();
     let back = TrajectoryLibrary::load(&path).unwrap();
-    assert_eq!(back, lib);
+    assert!(back == lib, "library changed in a save/load round trip");
 
     let text = std::fs::read_to_string(&path).unwrap();
     let bumped = text.replacen("\"version\": 1", "\"version\": 2", 1);

@@ -17,18 +17,27 @@ fn objective(data: &[f64], dim: usize, x: &[f64]) -> f64 {
         .sum()
 }
 
-/// Derivative-free compass search on the summed distances: shares nothing
-/// with Weiszfeld's fixed-point step.
+/// Derivative-free pattern search on the summed distances, over the
+/// coordinate axes plus fixed random directions (so it cannot stall at a
+/// kink): shares nothing with Weiszfeld's fixed-point step.
 fn brute_force_minimiser(data: &[f64], dim: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut dirs: Vec<Vec<f64>> = (0..dim)
+        .map(|j| (0..dim).map(|k| if j == k { 1.0 } else { 0.0 }).collect())
+        .collect();
+    for _ in 0..24 {
+        let v: Vec<f64> = (0..dim).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let n = v.iter().map(|a| a * a).sum::<f64>().sqrt().max(1e-12);
+        dirs.push(v.into_iter().map(|a| a / n).collect());
+    }
     let mut x = data.get(..dim).unwrap().to_vec();
     let mut best = objective(data, dim, &x);
     let mut step = data.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1.0);
     while step > 1e-12 {
         let mut improved = false;
-        for j in 0..dim {
+        for d in &dirs {
             for sign in [1.0, -1.0] {
-                let mut y = x.clone();
-                y[j] += sign * step;
+                let y: Vec<f64> = x.iter().zip(d).map(|(a, b)| a + sign * step * b).collect();
                 let f = objective(data, dim, &y);
                 if f < best {
                     best = f;

@@ -143,8 +143,8 @@ mod tests {
         assert!(!s.contains("{{"), "unfilled slot in:\n{s}");
         assert!(s.starts_with("# lava-control-program v1\n"));
         assert!(s.contains("global LAVA_LOOKAHEAD = 0.100000"));
-        assert!(s.contains("global LAVA_WATCHDOG_PERIODS = 10"));
-        assert!(s.contains("rtde_set_watchdog(\"input_int_register_0\", 50.000000, \"stop\")"));
+        assert!(s.contains("global LAVA_WATCHDOG_PERIODS = 25"));
+        assert!(s.contains("rtde_set_watchdog(\"input_int_register_0\", 20.000000, \"stop\")"));
         assert_eq!(s.lines().rev().find(|l| !l.is_empty()), Some("end"));
     }
 

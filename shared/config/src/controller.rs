@@ -74,7 +74,7 @@ impl Default for ServoRaw {
             frequency_hz: 500.0,
             lookahead_time: 0.1,
             gain: 300.0,
-            watchdog_periods: 10,
+            watchdog_periods: 25,
             stop_deceleration: 4.0,
         }
     }

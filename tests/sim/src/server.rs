@@ -331,7 +331,8 @@ fn serve_script(mut stream: TcpStream, id: ConnId, shared: &Shared) -> io::Resul
             Ok(kind) => tracing::info!(conn = id, "program {} started", kind.name()),
             Err(e) => {
                 tracing::warn!(conn = id, "script refused: {e}");
-                let _ = writeln!(stream, "lava-sim: script refused: {e}");
+                let line = format!("lava-sim: script refused: {e}\n");
+                let _ = stream.write_all(line.as_bytes());
             }
         }
         text.clear();
