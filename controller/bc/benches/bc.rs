@@ -22,17 +22,29 @@ struct Report(Vec<Value>);
 
 impl Report {
     fn add(&mut self, bench: &str, metric: &str, value: f64, unit: &str) {
-        println!("{bench:<28} {metric:<34} {value:>14.6} {unit}");
+        println!("{bench:<24} {metric:<34} {} {unit}", fmt(value));
         self.0
             .push(json!({"bench": bench, "metric": metric, "value": value, "unit": unit}));
     }
     fn add_vs(&mut self, bench: &str, metric: &str, value: f64, unit: &str, baseline: f64) {
         let ratio = baseline / value;
-        println!("{bench:<28} {metric:<34} {value:>14.6} {unit}  (baseline {baseline:.6}, ratio {ratio:.2}x)");
+        println!(
+            "{bench:<24} {metric:<34} {} {unit}  (numpy baseline {} {unit}, ratio {ratio:.2}x)",
+            fmt(value),
+            fmt(baseline)
+        );
         self.0.push(
             json!({"bench": bench, "metric": metric, "value": value, "unit": unit,
                            "baseline": baseline, "ratio": ratio}),
         );
+    }
+}
+
+fn fmt(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) {
+        format!("{v:>14.4e}")
+    } else {
+        format!("{v:>14.6}")
     }
 }
 
@@ -257,6 +269,19 @@ fn main() {
         );
         report.add(name, "trajectory_duration", s.duration, "s");
         report.add(name, "primitive_time_scale", s.primitive_time_scale, "x");
+        report.add(
+            name,
+            "nominal_peak_velocity/limit",
+            s.nominal_velocity_ratio,
+            "x",
+        );
+        report.add(
+            name,
+            "nominal_peak_acceleration/limit",
+            s.nominal_acceleration_ratio,
+            "x",
+        );
+        report.add(name, "smoothing_deviation", s.smoothing_deviation, "rad");
         report.add(name, "max_joint_velocity", s.max_velocity, "rad/s");
         report.add(
             name,

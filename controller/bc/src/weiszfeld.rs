@@ -76,12 +76,20 @@ pub enum MedianError {
     },
 }
 
+/// Euclidean distance with 8 independent accumulators (lets the compiler
+/// vectorise; a single running sum cannot be reordered).
 fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            let d = x[k] - y[k];
+            acc[k] += d * d;
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| (x - y) * (x - y)).sum();
+    (acc.iter().sum::<f64>() + tail).sqrt()
 }
 
 /// Geometric median of the rows of `data` (`n × dim`, row-major).
@@ -118,7 +126,6 @@ pub fn geometric_median(
     let scale = data.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1.0);
     let coincide = 1e-12 * scale;
     let mut next = vec![0.0; dim];
-    let mut dists = vec![0.0; n];
     let mut result = MedianResult {
         median: Vec::new(),
         iterations: 0,
@@ -129,17 +136,15 @@ pub fn geometric_median(
     };
     while result.iterations < cfg.max_iterations {
         result.iterations += 1;
+        // One fused pass: distance, then weight and accumulate; points on
+        // the iterate are counted (multiplicity) and left out of the sums.
         let mut multiplicity = 0usize;
-        for (d, p) in dists.iter_mut().zip(data.chunks_exact(dim)) {
-            *d = distance(&x, p);
-            if *d <= coincide {
-                multiplicity += 1;
-            }
-        }
         next.iter_mut().for_each(|v| *v = 0.0);
         let mut weight_sum = 0.0;
-        for (&d, p) in dists.iter().zip(data.chunks_exact(dim)) {
+        for p in data.chunks_exact(dim) {
+            let d = distance(&x, p);
             if d <= coincide {
+                multiplicity += 1;
                 continue;
             }
             let w = 1.0 / d;

@@ -54,9 +54,9 @@ fn generated_demos_read_back_valid_at_500_hz() {
             );
             // Consecutive samples never jump (IK stayed on one branch).
             for w in d.joints.windows(2) {
-                for j in 0..6 {
+                for (j, (a, b)) in w[0].iter().zip(&w[1]).enumerate() {
                     assert!(
-                        (w[1][j] - w[0][j]).abs() < 0.05,
+                        (b - a).abs() < 0.05,
                         "{:?} jumps at joint {j}",
                         d.path
                     );

@@ -19,7 +19,9 @@ pub enum SampleFault {
     /// Every solution has a joint outside its limits.
     #[error("joint limit: {0}")]
     JointLimit(IkError),
-    /// The nearest solution jumps too far from the previous sample's.
+    /// The nearest solution jumps too far from the previous sample's: the IK
+    /// branch the arm was on vanished (workspace edge, singularity) and only
+    /// a different elbow/wrist configuration reaches the pose.
     #[error("discontinuity: joint {joint} jumps {jump:.4} rad (limit {limit:.4})")]
     Discontinuity {
         /// Joint index.

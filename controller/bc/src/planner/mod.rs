@@ -7,12 +7,14 @@
 //!    previous sample (the first nearest to the current joints); each sample
 //!    is checked for reachability, wrist singularity, joint limits and a
 //!    maximum joint jump — the first failure is returned naming the sample;
-//! 3. a joint-space minimum-jerk transit from the current joints to the first
+//! 3. [`smoothing`]: a few binomial passes over the joint knots remove the
+//!    median's residual tremor (end knots fixed, deviation reported);
+//! 4. a joint-space minimum-jerk transit from the current joints to the first
 //!    sample (it ends above the bowl: every path starts at hover height);
-//! 4. [`time_scaling`]: each part keeps its nominal timing and is slowed
+//! 5. [`time_scaling`]: each part keeps its nominal timing and is slowed
 //!    uniformly until the exact velocity and acceleration maxima of its cubic
 //!    Hermite interpolant are within the limits;
-//! 5. the knots are copied into a [`PlannedTrajectory`] whose capacity was
+//! 6. the knots are copied into a [`PlannedTrajectory`] whose capacity was
 //!    fixed at construction ([`Planner::new_buffer`]).
 //!
 //! Invariants: planning into a buffer either succeeds completely or leaves
@@ -22,6 +24,7 @@ pub mod align_path;
 pub mod error;
 pub mod path_transform;
 pub mod primitive;
+pub mod smoothing;
 pub mod time_scaling;
 pub mod trajectory;
 
@@ -34,6 +37,7 @@ pub use error::{PlanError, SampleFault};
 use lava_kinematics::{JointLimits, Ur5e};
 use path_transform::primitive_tip_path;
 pub use primitive::{align_angle, Primitive};
+use smoothing::smooth_knots;
 use time_scaling::{hermite_tangents, scale_to_limits};
 pub use trajectory::{JointSample, PlannedTrajectory};
 
@@ -56,6 +60,8 @@ pub struct PlannerConfig {
     pub max_joint_jump: f64,
     /// Knots of the transit from the current joints to the path start.
     pub transit_samples: usize,
+    /// Binomial smoothing passes over the primitive's joint knots (0: none).
+    pub smoothing_passes: usize,
     /// Wall-guided scoop: the spoon touches down this far short of the target (m).
     pub touchdown_behind: f64,
     /// Align primitive geometry.
@@ -74,6 +80,7 @@ impl Default for PlannerConfig {
             max_acceleration: [2.5; 6],
             max_joint_jump: 0.2,
             transit_samples: 60,
+            smoothing_passes: 4,
             touchdown_behind: 0.015,
             align: AlignConfig::default(),
         }
@@ -91,8 +98,14 @@ pub struct PlanSummary {
     pub path_samples: usize,
     /// Duration of the transit part (s; 0 if none).
     pub transit_duration: f64,
-    /// Slow-down factor applied to the primitive part.
+    /// Slow-down factor applied to the primitive part (`≥ 1`).
     pub primitive_time_scale: f64,
+    /// Before scaling: peak joint speed of the nominal timing / limit.
+    pub nominal_velocity_ratio: f64,
+    /// Before scaling: peak joint acceleration of the nominal timing / limit.
+    pub nominal_acceleration_ratio: f64,
+    /// Largest joint change made by smoothing (rad).
+    pub smoothing_deviation: f64,
     /// Exact maximum joint speed (rad/s).
     pub max_velocity: f64,
     /// Exact maximum joint acceleration (rad/s²).
@@ -173,7 +186,8 @@ impl Planner {
             return Err(PlanError::InvalidStart("outside the joint limits"));
         }
         let (tips, nominal_duration) = primitive_tip_path(&self.library, &self.cfg, primitive)?;
-        let path = self.solve_path(&tips, current)?;
+        let mut path = self.solve_path(&tips, current)?;
+        let smoothing_deviation = smooth_knots(&mut path, self.cfg.smoothing_passes);
         let n = path.len();
 
         // Primitive part: nominal timing, then uniform slow-down.
@@ -182,7 +196,7 @@ impl Planner {
             .collect();
         let mut tangents = Vec::with_capacity(n);
         hermite_tangents(&times, &path, &mut tangents);
-        let k = scale_to_limits(
+        let scale = scale_to_limits(
             &mut times,
             &path,
             &mut tangents,
@@ -206,7 +220,10 @@ impl Planner {
             knots: out.len(),
             path_samples: n,
             transit_duration,
-            primitive_time_scale: k,
+            smoothing_deviation,
+            primitive_time_scale: scale.factor,
+            nominal_velocity_ratio: scale.velocity_ratio,
+            nominal_acceleration_ratio: scale.acceleration_ratio,
             max_velocity: v.iter().fold(0.0, |m, x| m.max(*x)),
             max_acceleration: a.iter().fold(0.0, |m, x| m.max(*x)),
         })

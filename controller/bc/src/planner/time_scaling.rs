@@ -35,7 +35,18 @@ pub fn hermite_tangents(times: &[f64], q: &[[f64; 6]], out: &mut Vec<[f64; 6]>) 
     }
 }
 
-/// Slow a part down uniformly until it satisfies the limits; returns `k ≥ 1`.
+/// Result of [`scale_to_limits`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeScale {
+    /// Slow-down factor applied (`≥ 1`).
+    pub factor: f64,
+    /// Peak |q̇| / limit of the part before scaling (worst joint).
+    pub velocity_ratio: f64,
+    /// Peak |q̈| / limit of the part before scaling (worst joint).
+    pub acceleration_ratio: f64,
+}
+
+/// Slow a part down uniformly until it satisfies the limits.
 ///
 /// `times` are rescaled in place (`t → t₀ + k (t − t₀)`), `tangents` divided by `k`.
 pub fn scale_to_limits(
@@ -44,7 +55,7 @@ pub fn scale_to_limits(
     tangents: &mut [[f64; 6]],
     max_velocity: &[f64; 6],
     max_acceleration: &[f64; 6],
-) -> f64 {
+) -> TimeScale {
     let mut ratio_v: f64 = 0.0;
     let mut ratio_a: f64 = 0.0;
     for i in 1..times.len().min(q.len()).min(tangents.len()) {
@@ -76,5 +87,9 @@ pub fn scale_to_limits(
             *m /= k;
         }
     }
-    k
+    TimeScale {
+        factor: k,
+        velocity_ratio: ratio_v,
+        acceleration_ratio: ratio_a,
+    }
 }

@@ -1,0 +1,280 @@
+//! The planner: limits always hold, failures name the sample and why.
+
+mod common;
+
+use lava_bc::generator::HOME_JOINTS;
+use lava_bc::{
+    align_angle, BowlPose, PlanError, PlannedTrajectory, Planner, PlannerConfig, Primitive,
+    SampleFault, TrajectoryLibrary,
+};
+use lava_kinematics::{IkError, JointLimits};
+use proptest::prelude::*;
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+fn library() -> &'static TrajectoryLibrary {
+    static LIB: OnceLock<TrajectoryLibrary> = OnceLock::new();
+    LIB.get_or_init(|| common::small_library(7, 21))
+}
+
+fn planner(cfg: PlannerConfig) -> Planner {
+    Planner::new(library().clone(), cfg).unwrap()
+}
+
+/// Check the 500 Hz samples (and the exact bounds) against the limits.
+fn assert_within_limits(traj: &PlannedTrajectory, cfg: &PlannerConfig) -> Result<(), String> {
+    let (v, a) = traj.bounds();
+    for j in 0..6 {
+        if v[j] > cfg.max_velocity[j] * (1.0 + 1e-9) {
+            return Err(format!("exact velocity bound joint {j}: {}", v[j]));
+        }
+        if a[j] > cfg.max_acceleration[j] * (1.0 + 1e-9) {
+            return Err(format!("exact acceleration bound joint {j}: {}", a[j]));
+        }
+    }
+    let dt = 0.002;
+    let steps = (traj.duration() / dt).ceil() as usize + 2;
+    let mut prev = traj.sample(0.0);
+    for k in 1..steps {
+        let s = traj.sample(k as f64 * dt);
+        for j in 0..6 {
+            if s.qd[j].abs() > cfg.max_velocity[j] * (1.0 + 1e-9) {
+                return Err(format!(
+                    "t = {}: joint {j} velocity {}",
+                    k as f64 * dt,
+                    s.qd[j]
+                ));
+            }
+            if s.qdd[j].abs() > cfg.max_acceleration[j] * (1.0 + 1e-9) {
+                return Err(format!(
+                    "t = {}: joint {j} acceleration {}",
+                    k as f64 * dt,
+                    s.qdd[j]
+                ));
+            }
+            // The reported velocity is consistent with the positions.
+            let fd = (s.q[j] - prev.q[j]) / dt;
+            if fd.abs() > cfg.max_velocity[j] * (1.0 + 1e-6) {
+                return Err(format!(
+                    "t = {}: joint {j} finite-difference velocity {fd}",
+                    k as f64 * dt
+                ));
+            }
+            if !cfg.joint_limits.contains(&s.q) {
+                return Err(format!("t = {}: joint limits", k as f64 * dt));
+            }
+        }
+        prev = s;
+    }
+    Ok(())
+}
+
+#[test]
+fn plans_start_at_the_current_joints_and_end_at_rest() {
+    let cfg = PlannerConfig::default();
+    let p = planner(cfg);
+    let start = [0.1, -1.4, 1.6, -1.8, -1.5, 0.3];
+    let traj = p
+        .plan(&Primitive::DirectScoop { depth: 0.04 }, &start)
+        .unwrap();
+    let s0 = traj.sample(0.0);
+    assert_eq!(s0.q, start);
+    let end = traj.sample(traj.duration());
+    assert_eq!(end.qd, [0.0; 6]);
+    assert_within_limits(&traj, &cfg).unwrap();
+    // Sampling beyond the ends holds still.
+    assert_eq!(traj.sample(-1.0).q, start);
+    assert_eq!(traj.sample(traj.duration() + 5.0).q, end.q);
+}
+
+#[test]
+fn align_angle_matches_the_paper() {
+    // Target at +x of the centre: γ points back to the centre, i.e. −x.
+    assert!((align_angle((0.03, 0.0), (0.0, 0.0)) - PI).abs() < 1e-12);
+    assert!((align_angle((0.0, -0.02), (0.0, 0.0)) - PI / 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_heading_that_leaves_the_workspace_is_refused_naming_the_sample() {
+    // The bowl at the edge of the workspace: scooping toward the base works,
+    // scooping away from it (γ = 0: heading γ + π = −x) runs out of reach.
+    let cfg = PlannerConfig {
+        bowl_pose: BowlPose {
+            x: -0.79,
+            ..BowlPose::default()
+        },
+        ..PlannerConfig::default()
+    };
+    let p = planner(cfg);
+    assert!(p
+        .plan(
+            &Primitive::WallGuidedScoop {
+                delta: 0.03,
+                gamma: PI
+            },
+            &HOME_JOINTS
+        )
+        .is_ok());
+    let mut buf = p.new_buffer();
+    let err = p
+        .plan_into(
+            &Primitive::WallGuidedScoop {
+                delta: 0.03,
+                gamma: 0.0,
+            },
+            &HOME_JOINTS,
+            &mut buf,
+        )
+        .unwrap_err();
+    match err {
+        PlanError::Sample {
+            index,
+            fault: SampleFault::Unreachable(IkError::Unreachable { .. }),
+        } => assert!(index > 0, "fails at the first sample already"),
+        other => panic!("expected an unreachable sample, got {other}"),
+    }
+    assert!(err.to_string().starts_with("sample "), "{err}");
+    assert!(buf.is_empty(), "a failed plan filled the buffer");
+}
+
+#[test]
+fn a_jump_between_samples_is_a_discontinuity() {
+    let cfg = PlannerConfig {
+        max_joint_jump: 1e-4,
+        ..PlannerConfig::default()
+    };
+    let err = planner(cfg)
+        .plan(&Primitive::DirectScoop { depth: 0.04 }, &HOME_JOINTS)
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PlanError::Sample {
+                index: 1,
+                fault: SampleFault::Discontinuity { .. }
+            }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn tight_joint_limits_are_reported_as_joint_limit_faults() {
+    let mut limits = JointLimits::UR5E;
+    // Wrist 3 may not turn past −0.5 rad; the scoop's heading needs more.
+    limits.upper[5] = -2.0;
+    limits.lower[5] = -2.6;
+    let cfg = PlannerConfig {
+        joint_limits: limits,
+        ..PlannerConfig::default()
+    };
+    let start = [0.0, -1.57, 1.57, -1.57, -1.57, -2.3];
+    let err = planner(cfg)
+        .plan(
+            &Primitive::WallGuidedScoop {
+                delta: 0.03,
+                gamma: PI,
+            },
+            &start,
+        )
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            PlanError::Sample {
+                fault: SampleFault::JointLimit(_),
+                ..
+            }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn out_of_range_parameters_are_refused_by_name() {
+    let p = planner(PlannerConfig::default());
+    for (prim, name) in [
+        (
+            Primitive::WallGuidedScoop {
+                delta: 0.2,
+                gamma: 0.0,
+            },
+            "delta",
+        ),
+        (Primitive::DirectScoop { depth: -0.01 }, "depth"),
+        (Primitive::DirectScoop { depth: f64::NAN }, "depth"),
+        (
+            Primitive::Align {
+                delta: 0.05,
+                gamma: 0.0,
+                push_distance: 0.02,
+            },
+            "delta",
+        ),
+        (
+            Primitive::Align {
+                delta: 0.02,
+                gamma: 0.0,
+                push_distance: 0.5,
+            },
+            "push_distance",
+        ),
+    ] {
+        match p.plan(&prim, &HOME_JOINTS) {
+            Err(PlanError::InvalidParameter { name: n, .. }) => assert_eq!(n, name, "{prim:?}"),
+            other => panic!("{prim:?}: expected InvalidParameter({name}), got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_buffer_too_small_is_refused_without_growing() {
+    let p = planner(PlannerConfig::default());
+    let mut small = PlannedTrajectory::with_capacity(10);
+    let err = p
+        .plan_into(
+            &Primitive::DirectScoop { depth: 0.04 },
+            &HOME_JOINTS,
+            &mut small,
+        )
+        .unwrap_err();
+    assert!(
+        matches!(err, PlanError::CapacityExceeded { capacity: 10, .. }),
+        "{err}"
+    );
+    assert!(small.is_empty());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn planned_trajectories_respect_velocity_and_acceleration_limits(
+        kind in 0usize..3,
+        delta in 0.0f64..0.03,
+        gamma in -PI..PI,
+        depth in 0.015f64..0.055,
+        push in 0.005f64..0.03,
+        vmax in 0.3f64..3.0,
+        amax in 0.5f64..8.0,
+        dq in proptest::array::uniform6(-0.3f64..0.3),
+    ) {
+        let cfg = PlannerConfig {
+            max_velocity: [vmax; 6],
+            max_acceleration: [amax; 6],
+            ..PlannerConfig::default()
+        };
+        let prim = match kind {
+            0 => Primitive::WallGuidedScoop { delta, gamma },
+            1 => Primitive::DirectScoop { depth },
+            _ => Primitive::Align { delta: delta.min(0.025), gamma, push_distance: push },
+        };
+        let mut start = HOME_JOINTS;
+        for (s, d) in start.iter_mut().zip(dq) {
+            *s += d;
+        }
+        let traj = planner(cfg).plan(&prim, &start).map_err(|e| TestCaseError::fail(format!("{prim:?}: {e}")))?;
+        prop_assert_eq!(traj.sample(0.0).q, start);
+        assert_within_limits(&traj, &cfg).map_err(TestCaseError::fail)?;
+    }
+}
