@@ -306,7 +306,7 @@ fn main() {
 
     let dir = bench_dir();
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("bc.json");
+    let path = dir.canonicalize().unwrap_or(dir).join("bc.json");
     std::fs::write(
         &path,
         serde_json::to_string_pretty(&Value::Array(report.0)).unwrap(),

@@ -61,7 +61,4 @@ pub enum BcError {
         /// The IK failure.
         source: IkError,
     },
-    /// The planner refused a primitive while drawing a check.
-    #[error("invalid configuration: {0}")]
-    Config(String),
 }

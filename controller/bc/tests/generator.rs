@@ -55,11 +55,7 @@ fn generated_demos_read_back_valid_at_500_hz() {
             // Consecutive samples never jump (IK stayed on one branch).
             for w in d.joints.windows(2) {
                 for (j, (a, b)) in w[0].iter().zip(&w[1]).enumerate() {
-                    assert!(
-                        (b - a).abs() < 0.05,
-                        "{:?} jumps at joint {j}",
-                        d.path
-                    );
+                    assert!((b - a).abs() < 0.05, "{:?} jumps at joint {j}", d.path);
                 }
             }
         }

@@ -4,7 +4,7 @@
 //! allocation on the solving paths, no global state.
 //!
 //! * [`dh`] — the DH table ([`DhParameters`], [`UR5E`]) and one-link transforms.
-//! * [`forward`] — flange pose from joint angles ([`forward()`], [`forward_with`]).
+//! * [`mod@forward`] — flange pose from joint angles ([`forward()`], [`forward_with`]).
 //! * [`inverse`] — the closed-form UR inverse kinematics (up to 8 solutions).
 //! * [`limits`] — joint limits and the `2π` wrap that picks the representative
 //!   of an angle nearest to the current joint value.

@@ -1,8 +1,8 @@
 //! Decoding a state package and encoding a servo package allocate nothing, counted by a
 //! counting global allocator.
 
-use lava_testkit::{allocations_during, CountingAllocator};
 use lava_rtde::*;
+use lava_testkit::{allocations_during, CountingAllocator};
 
 #[global_allocator]
 static ALLOC: CountingAllocator = CountingAllocator;
@@ -11,7 +11,10 @@ fn state_recipe() -> Recipe {
     use FieldType::*;
     Recipe::new(
         Some(1),
-        vec![Double, Vector6d, Vector6d, Vector6d, Int32, Int32, Uint32, Double, Uint32, Uint32, Int32, Vector6d],
+        vec![
+            Double, Vector6d, Vector6d, Vector6d, Int32, Int32, Uint32, Double, Uint32, Uint32,
+            Int32, Vector6d,
+        ],
     )
 }
 
@@ -20,11 +23,29 @@ fn data_packages_decode_and_encode_without_allocating() {
     let recipe = state_recipe();
     let values: Vec<Value> = recipe.fields().iter().map(|t| t.zero()).collect();
     let mut wire = [0u8; 512];
-    let n = recipe.encode(&values, &mut wire, ProtocolVersion::V2).unwrap();
-    let servo = Recipe::new(Some(2), std::iter::once(FieldType::Int32).chain([FieldType::Double; 11]).collect());
-    let servo_values = [Value::Int32(11), Value::Double(0.1), Value::Double(0.2), Value::Double(0.3), Value::Double(0.4),
-        Value::Double(0.5), Value::Double(0.6), Value::Double(0.0), Value::Double(0.0), Value::Double(0.002),
-        Value::Double(0.1), Value::Double(300.0)];
+    let n = recipe
+        .encode(&values, &mut wire, ProtocolVersion::V2)
+        .unwrap();
+    let servo = Recipe::new(
+        Some(2),
+        std::iter::once(FieldType::Int32)
+            .chain([FieldType::Double; 11])
+            .collect(),
+    );
+    let servo_values = [
+        Value::Int32(11),
+        Value::Double(0.1),
+        Value::Double(0.2),
+        Value::Double(0.3),
+        Value::Double(0.4),
+        Value::Double(0.5),
+        Value::Double(0.6),
+        Value::Double(0.0),
+        Value::Double(0.0),
+        Value::Double(0.002),
+        Value::Double(0.1),
+        Value::Double(300.0),
+    ];
     let mut out = [0u8; 256];
     let mut rx = StreamBuffer::new(4096, DEFAULT_MAX_PACKAGE);
 
@@ -35,7 +56,9 @@ fn data_packages_decode_and_encode_without_allocating() {
             rx.commit(n);
             let frame = rx.peek().unwrap().unwrap();
             let len = frame.len;
-            let ServerMessage::Data { payload, .. } = ServerMessage::decode(frame.kind, frame.payload, ProtocolVersion::V2).unwrap() else {
+            let ServerMessage::Data { payload, .. } =
+                ServerMessage::decode(frame.kind, frame.payload, ProtocolVersion::V2).unwrap()
+            else {
                 panic!("not data");
             };
             for i in 0..recipe.fields().len() {
@@ -44,12 +67,17 @@ fn data_packages_decode_and_encode_without_allocating() {
                 }
             }
             rx.consume(len);
-            sum += servo.encode(&servo_values, &mut out, ProtocolVersion::V2).unwrap() as f64;
+            sum += servo
+                .encode(&servo_values, &mut out, ProtocolVersion::V2)
+                .unwrap() as f64;
         }
         sum
     });
     assert!(sum > 0.0);
-    assert_eq!(allocs, 0, "the data path allocated {allocs} times in 10 000 packages");
+    assert_eq!(
+        allocs, 0,
+        "the data path allocated {allocs} times in 10 000 packages"
+    );
 }
 
 #[test]

@@ -110,8 +110,13 @@ pub fn report_dir() -> PathBuf {
 pub fn write_report(bench: &str, measurements: &[Measurement]) -> std::io::Result<PathBuf> {
     let mut json = String::from("[\n");
     for (i, m) in measurements.iter().enumerate() {
-        let ratio = m.ratio().map_or(String::new(), |r| format!(" (x{r:.3} of baseline {:.3})", m.baseline.unwrap_or(0.0)));
-        println!("{bench:>10} | {:<48} {:>14.3} {:<8}{ratio} {}", m.metric, m.value, m.unit, m.note);
+        let ratio = m.ratio().map_or(String::new(), |r| {
+            format!(" (x{r:.3} of baseline {:.3})", m.baseline.unwrap_or(0.0))
+        });
+        println!(
+            "{bench:>10} | {:<48} {:>14.3} {:<8}{ratio} {}",
+            m.metric, m.value, m.unit, m.note
+        );
         json.push_str(&format!(
             "  {{\"bench\": {}, \"metric\": {}, \"value\": {}, \"unit\": {}, \"baseline\": {}, \"ratio\": {}, \"note\": {}}}{}\n",
             json_string(bench),

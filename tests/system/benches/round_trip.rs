@@ -35,24 +35,55 @@ fn rtde_round_trips(host: Ipv4Addr) -> Vec<f64> {
     let mut s = TcpStream::connect((host, 30004)).expect("connect");
     s.set_nodelay(true).ok();
     let mut rx = StreamBuffer::new(64 * 1024, DEFAULT_MAX_PACKAGE);
-    request(&mut s, &mut rx, ClientMessage::RequestProtocolVersion { version: 2 });
+    request(
+        &mut s,
+        &mut rx,
+        ClientMessage::RequestProtocolVersion { version: 2 },
+    );
     let outputs = "timestamp,input_int_register_1";
-    let reply = request(&mut s, &mut rx, ClientMessage::SetupOutputs { frequency: Some(500.0), names: outputs });
-    let out_recipe = Recipe::from_reply(Some(1), outputs, std::str::from_utf8(&reply[1..]).unwrap_or("")).expect("outputs");
-    let reply = request(&mut s, &mut rx, ClientMessage::SetupInputs { names: "input_int_register_1" });
-    let in_recipe = Recipe::from_reply(Some(reply[0]), "input_int_register_1", std::str::from_utf8(&reply[1..]).unwrap_or("")).expect("inputs");
+    let reply = request(
+        &mut s,
+        &mut rx,
+        ClientMessage::SetupOutputs {
+            frequency: Some(500.0),
+            names: outputs,
+        },
+    );
+    let out_recipe = Recipe::from_reply(
+        Some(1),
+        outputs,
+        std::str::from_utf8(&reply[1..]).unwrap_or(""),
+    )
+    .expect("outputs");
+    let reply = request(
+        &mut s,
+        &mut rx,
+        ClientMessage::SetupInputs {
+            names: "input_int_register_1",
+        },
+    );
+    let in_recipe = Recipe::from_reply(
+        Some(reply[0]),
+        "input_int_register_1",
+        std::str::from_utf8(&reply[1..]).unwrap_or(""),
+    )
+    .expect("inputs");
     request(&mut s, &mut rx, ClientMessage::Start);
     let mut samples = Vec::with_capacity(ROUNDS);
     let mut tx = [0u8; 64];
     for k in 1..=ROUNDS as i32 {
-        let n = in_recipe.encode(&[Value::Int32(k)], &mut tx, ProtocolVersion::V2).unwrap_or(0);
+        let n = in_recipe
+            .encode(&[Value::Int32(k)], &mut tx, ProtocolVersion::V2)
+            .unwrap_or(0);
         let t0 = Instant::now();
         s.write_all(&tx[..n]).unwrap_or(());
         'wait: loop {
             while let Ok(Some(f)) = rx.peek() {
                 let len = f.len;
                 let seen = match ServerMessage::decode(f.kind, f.payload, ProtocolVersion::V2) {
-                    Ok(ServerMessage::Data { payload, .. }) => out_recipe.read(payload, 1).ok() == Some(Value::Int32(k)),
+                    Ok(ServerMessage::Data { payload, .. }) => {
+                        out_recipe.read(payload, 1).ok() == Some(Value::Int32(k))
+                    }
                     _ => false,
                 };
                 rx.consume(len);
@@ -113,7 +144,11 @@ fn main() -> std::io::Result<()> {
                 .note(format!("{ROUNDS} rounds; baseline: TCP echo on loopback; the sim streams every 2000 us")),
         );
     }
-    report.push(Measurement::new("RTDE register round trip max", percentile(&mut rtde, 100.0), "us"));
+    report.push(Measurement::new(
+        "RTDE register round trip max",
+        percentile(&mut rtde, 100.0),
+        "us",
+    ));
     write_report("round_trip", &report)?;
     Ok(())
 }

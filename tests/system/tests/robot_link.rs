@@ -306,3 +306,20 @@ fn the_watchdog_stops_the_program_when_commands_stop() {
     assert!(stopped.is_ok(), "the program kept running without commands");
     assert_eq!(sim.stat("watchdog_stops"), 1);
 }
+
+#[test]
+fn a_protocol_v1_controller_is_driven_through_the_fallback() {
+    let dir = std::env::temp_dir().join(format!("lava-v1-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("sim-v1.toml");
+    std::fs::write(&file, "[controller]\nmax_protocol_version = 1\n").unwrap();
+    let sim = SimProcess::start(
+        Ipv4Addr::new(127, 0, 0, 109),
+        &["--config", file.to_str().unwrap()],
+    );
+    let cfg = config(sim.host);
+    let link = RobotLink::open(&cfg).expect("open link over protocol v1");
+    assert_eq!(link.rtde.version(), lava_rtde::ProtocolVersion::V1);
+    assert!(link.rtde.state().is_operational());
+    link.close(Duration::from_secs(2)).unwrap();
+}
