@@ -1,16 +1,24 @@
 //! `lava-controller`: LAVA's robot-side controller.
 
+mod cmd;
+
 use anyhow::Context;
 use clap::{Parser, Subcommand};
+use lava_bc::{BowlPose, TrajectoryFamily};
 use lava_config::{ControllerConfig, ControllerFile};
 use std::path::PathBuf;
-use std::time::Duration;
 
 #[derive(Parser)]
 #[command(name = "lava-controller", about = "LAVA's robot-side controller")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Family {
+    WallGuidedScoop,
+    DirectScoop,
 }
 
 #[derive(Subcommand)]
@@ -27,13 +35,83 @@ enum Command {
         #[arg(long, default_value_t = 10.0)]
         seconds: f64,
     },
+    /// Record a kinesthetic demonstration (arm in freedrive) until Ctrl-C.
+    RecordDemo {
+        /// Configuration file (TOML).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Robot (or simulator) address, overriding the configuration.
+        #[arg(long)]
+        host: Option<std::net::Ipv4Addr>,
+        /// Manifest to add the demonstration to (created if missing).
+        #[arg(long)]
+        manifest: PathBuf,
+        /// CSV file name, relative to the manifest's folder.
+        #[arg(long)]
+        file: PathBuf,
+        /// Trajectory family.
+        #[arg(long, value_enum)]
+        family: Family,
+        /// Food in the bowl.
+        #[arg(long, default_value = "unknown")]
+        food: String,
+        /// Food depth, m.
+        #[arg(long, default_value_t = 0.04)]
+        depth: f64,
+        /// Bowl pose in the base frame: x,y,z (m),yaw (rad).
+        #[arg(long, value_delimiter = ',', num_args = 4)]
+        bowl: Option<Vec<f64>>,
+        /// Stop after this many seconds even without Ctrl-C.
+        #[arg(long, default_value_t = 600.0)]
+        max_seconds: f64,
+    },
+    /// Write synthetic human-like demonstrations (deterministic per seed).
+    GenDemos {
+        /// Output folder (gets manifest.toml and one CSV per demonstration).
+        #[arg(long)]
+        out: PathBuf,
+        /// Seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Demonstrations per family.
+        #[arg(long, default_value_t = 25)]
+        per_family: usize,
+    },
+    /// Fit the trajectory library (Weiszfeld median per family) from a manifest.
+    FitBc {
+        /// The demonstrations' manifest.
+        #[arg(long)]
+        manifest: PathBuf,
+        /// The library file to write (JSON).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Plot demonstrations and their median (PNG per family).
+    PlotDemos {
+        /// The demonstrations' manifest.
+        #[arg(long)]
+        manifest: PathBuf,
+        /// A fitted library (fitted in memory if absent).
+        #[arg(long)]
+        library: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
-fn load(config: &Option<PathBuf>) -> anyhow::Result<ControllerConfig> {
-    Ok(match config {
+fn load(
+    config: &Option<PathBuf>,
+    host: Option<std::net::Ipv4Addr>,
+) -> anyhow::Result<ControllerConfig> {
+    let mut cfg = match config {
         Some(path) => lava_config::from_file::<ControllerFile>(path)?,
         None => ControllerConfig::default(),
-    })
+    };
+    if let Some(h) = host {
+        cfg.robot.host = h;
+    }
+    Ok(cfg)
 }
 
 fn main() -> anyhow::Result<()> {
@@ -49,21 +127,53 @@ fn main() -> anyhow::Result<()> {
             config,
             host,
             seconds,
+        } => cmd::servo_test::run(&load(&config, host)?, seconds),
+        Command::RecordDemo {
+            config,
+            host,
+            manifest,
+            file,
+            family,
+            food,
+            depth,
+            bowl,
+            max_seconds,
         } => {
-            let mut cfg = load(&config)?;
-            if let Some(h) = host {
-                cfg.robot.host = h;
-            }
-            if !(seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0) {
-                anyhow::bail!("--seconds {seconds} is outside (0, 3600]");
-            }
-            let r = lava_controller::servo_test::run(&cfg, Duration::from_secs_f64(seconds))
-                .with_context(|| format!("servo test against {}", cfg.robot.host))?;
-            println!(
-                "servo test: {} cycles in {seconds} s at {:.0} Hz: {} late (> half a period), {} missed, worst wake-up {:.0} us late; {} state packages; max tracking error {:.4} rad (lag-compensated), moved {:.3} rad",
-                r.cycles, 1.0 / cfg.servo.period_s, r.late, r.missed, r.worst_late_us, r.packages, r.max_tracking_error, r.moved
-            );
+            let bowl = match bowl.as_deref() {
+                Some([x, y, z, yaw]) => BowlPose {
+                    x: *x,
+                    y: *y,
+                    z: *z,
+                    yaw: *yaw,
+                },
+                Some(other) => anyhow::bail!("--bowl needs x,y,z,yaw, got {} values", other.len()),
+                None => BowlPose::default(),
+            };
+            let family = match family {
+                Family::WallGuidedScoop => TrajectoryFamily::WallGuidedScoop,
+                Family::DirectScoop => TrajectoryFamily::DirectScoop,
+            };
+            let args = cmd::record_demo::RecordArgs {
+                manifest: &manifest,
+                file: &file,
+                family,
+                food,
+                depth,
+                bowl,
+                max_seconds,
+            };
+            cmd::record_demo::run(&load(&config, host)?, args).context("record-demo")
         }
+        Command::GenDemos {
+            out,
+            seed,
+            per_family,
+        } => cmd::bc::gen_demos(&out, seed, per_family),
+        Command::FitBc { manifest, out } => cmd::bc::fit_bc(&manifest, &out),
+        Command::PlotDemos {
+            manifest,
+            library,
+            out,
+        } => cmd::bc::plot(&manifest, library.as_deref(), &out),
     }
-    Ok(())
 }

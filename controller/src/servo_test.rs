@@ -104,10 +104,8 @@ fn stream(
         if k > total / 2 && k > lag_cycles {
             // Compare with the target the arm should be at after its lag.
             let lagged = target(&q0, t - cfg.servo.lookahead_time);
-            for j in 0..6 {
-                report.max_tracking_error = report
-                    .max_tracking_error
-                    .max((lagged[j] - state.actual_q[j]).abs());
+            for (want, got) in lagged.iter().zip(&state.actual_q) {
+                report.max_tracking_error = report.max_tracking_error.max((want - got).abs());
             }
         }
         report.moved = report.moved.max((state.actual_q[0] - q0[0]).abs());

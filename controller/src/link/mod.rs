@@ -5,7 +5,7 @@
 //! - [`control_program`]: the URScript control program template and its upload;
 //! - [`servo`]: the servo input recipe and command packing;
 //! - [`state`]: the robot state and its output recipe;
-//! - [`error`]: [`LinkError`].
+//! - [`error`]: the link's error type, [`LinkError`].
 //!
 //! [`RobotLink::open`] does the whole start-up in order: RTDE set-up and start, dashboard,
 //! control program upload, then waits until the program runs and reports ready.

@@ -2,6 +2,9 @@
 //! package with allocations counted, against a plain copy of the same bytes as baseline.
 //! Run with `cargo bench -p lava-rtde --bench codec` (or `scripts/bench`).
 
+// A benchmark, not product code: fixed-size buffers sliced by known lengths.
+#![allow(clippy::indexing_slicing)]
+
 use lava_rtde::*;
 use lava_testkit::bench::{ns_per_iter, write_report, Measurement};
 use lava_testkit::{allocations_during, CountingAllocator};

@@ -1,6 +1,14 @@
 //! Golden byte vectors: every package type in each direction, encoded and decoded against
 //! bytes written out by hand from the RTDE specification.
 
+// Test code: panicking on a broken expectation is how a test fails.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
+
 use lava_rtde::*;
 
 fn enc_client(m: ClientMessage<'_>, v: ProtocolVersion) -> Vec<u8> {

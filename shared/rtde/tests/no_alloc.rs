@@ -1,6 +1,14 @@
 //! Decoding a state package and encoding a servo package allocate nothing, counted by a
 //! counting global allocator.
 
+// Test code: panicking on a broken expectation is how a test fails.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
+
 use lava_rtde::*;
 use lava_testkit::{allocations_during, CountingAllocator};
 

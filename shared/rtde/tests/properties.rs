@@ -1,6 +1,14 @@
 //! Property tests: every encodable message round-trips, and arbitrary bytes never make a
 //! decoder panic or read out of bounds (it returns an error or a message).
 
+// Test code: panicking on a broken expectation is how a test fails.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
+
 use lava_rtde::*;
 use proptest::prelude::*;
 
@@ -38,11 +46,10 @@ proptest! {
         let source = if v == ProtocolVersion::V1 { "" } else { src.as_str() };
         let m = TextMessage { message: &msg, source, level: lvl };
         let mut buf = [0u8; 512];
-        for sent in [ServerMessage::Text(m)] {
-            let n = sent.encode(&mut buf, v).unwrap();
-            let f = split_frame(&buf[..n], DEFAULT_MAX_PACKAGE).unwrap().unwrap();
-            prop_assert_eq!(ServerMessage::decode(f.kind, f.payload, v).unwrap(), sent);
-        }
+        let sent = ServerMessage::Text(m);
+        let n = sent.encode(&mut buf, v).unwrap();
+        let f = split_frame(&buf[..n], DEFAULT_MAX_PACKAGE).unwrap().unwrap();
+        prop_assert_eq!(ServerMessage::decode(f.kind, f.payload, v).unwrap(), sent);
         let n = ClientMessage::Text(m).encode(&mut buf, v).unwrap();
         let f = split_frame(&buf[..n], DEFAULT_MAX_PACKAGE).unwrap().unwrap();
         prop_assert_eq!(ClientMessage::decode(f.kind, f.payload, v).unwrap(), ClientMessage::Text(m));

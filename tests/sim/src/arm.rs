@@ -251,8 +251,8 @@ impl Arm {
 
     fn integrate(&mut self, qdd: [f64; JOINTS], dt: f64) {
         let l = self.limits;
-        for j in 0..JOINTS {
-            let a = qdd[j].clamp(-l.max_acceleration, l.max_acceleration);
+        for (j, wanted) in qdd.iter().enumerate() {
+            let a = wanted.clamp(-l.max_acceleration, l.max_acceleration);
             let v = (self.qd[j] + a * dt).clamp(-l.max_speed, l.max_speed);
             let mut q = self.q[j] + v * dt;
             let mut v = v;

@@ -164,7 +164,7 @@ impl Session {
         let Some(o) = self.output.as_ref().filter(|_| self.started) else {
             return Ok(false);
         };
-        if robot.tick() % o.every != 0 {
+        if !robot.tick().is_multiple_of(o.every) {
             return Ok(false);
         }
         self.scratch.clear();

@@ -142,12 +142,12 @@ fn acceleration_nan_and_position_limits_are_checked_too() {
     ));
 
     let cfg = SimConfig {
-        home_q: [6.28, 0.0, 0.0, 0.0, 0.0, 0.0],
+        home_q: [6.27, 0.0, 0.0, 0.0, 0.0, 0.0],
         ..SimConfig::default()
     };
     let mut r = Robot::new(cfg);
     r.load_script(LAVA_SCRIPT).unwrap();
-    servo_tick(&mut r, [6.2835, 0.0, 0.0, 0.0, 0.0, 0.0], 0.1);
+    servo_tick(&mut r, [6.2834, 0.0, 0.0, 0.0, 0.0, 0.0], 0.1);
     assert!(matches!(
         r.last_violation(),
         Some(TargetViolation::Position { joint: 0, .. })
@@ -227,8 +227,11 @@ fn scripts_are_recognised_or_refused_with_a_reason() {
     assert_eq!(r.counters().scripts_refused, 2);
 }
 
+/// Tick, q, qd, safety mode, runtime state.
+type Observation = (u64, [f64; 6], [f64; 6], i32, u32);
+
 /// Runs a fixed scenario and returns every observable of every tick.
-fn trace() -> Vec<(u64, [f64; 6], [f64; 6], i32, u32)> {
+fn trace() -> Vec<Observation> {
     let mut r = running_robot();
     let mut out = Vec::new();
     let q0 = r.arm().q();

@@ -1,0 +1,28 @@
+//! LAVA's inter-process messages: the payloads that `lava-vision`, `lava-controller` and the
+//! tools exchange over iceoryx2, and the names of their services.
+//!
+//! - [`header`]: [`Header`], the sequence number and timestamps every payload starts with;
+//! - [`command`]: [`PrimitiveCommand`] (vision -> controller);
+//! - [`status`]: [`ControllerStatus`] (controller -> everyone);
+//! - [`telemetry`]: [`TickTelemetry`], one per control tick;
+//! - [`validate`]: [`validate_command`] and the typed refusal reasons [`CommandRefusal`];
+//! - [`service`]: the service names.
+//!
+//! Invariants: every payload is `#[repr(C)]`, fixed-size and holds no pointer, so it can live
+//! in shared memory ([`iceoryx2::prelude::ZeroCopySend`]). Fields a peer process writes that
+//! select a variant are plain integers, never Rust enums: an unknown value must be
+//! representable so that it can be refused, not be undefined behaviour. Timestamps are
+//! `CLOCK_MONOTONIC` nanoseconds (the processes share one machine).
+
+pub mod command;
+pub mod header;
+pub mod service;
+pub mod status;
+pub mod telemetry;
+pub mod validate;
+
+pub use command::{CommandKind, PrimitiveCommand};
+pub use header::Header;
+pub use status::{ControllerState, ControllerStatus, FaultCode};
+pub use telemetry::TickTelemetry;
+pub use validate::{validate_command, CommandLimits, CommandRefusal, ValidCommand};

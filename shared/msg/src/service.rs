@@ -1,0 +1,18 @@
+//! The iceoryx2 service names, one per payload type.
+
+/// [`crate::PrimitiveCommand`]s from vision (or a test publisher) to the controller.
+pub const PRIMITIVE_COMMAND: &str = "lava/controller/command";
+/// [`crate::ControllerStatus`] from the controller.
+pub const CONTROLLER_STATUS: &str = "lava/controller/status";
+/// [`crate::TickTelemetry`] from the controller, one per tick.
+pub const TICK_TELEMETRY: &str = "lava/controller/telemetry";
+
+/// The service name with a prefix, so that several controllers (tests) can share a machine:
+/// `prefix` empty gives `name` itself.
+pub fn scoped(prefix: &str, name: &str) -> String {
+    if prefix.is_empty() {
+        name.to_owned()
+    } else {
+        format!("{prefix}/{name}")
+    }
+}
