@@ -23,6 +23,35 @@ enum Family {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the 500 Hz feeding controller (primitive commands in over iceoryx2, servoj out).
+    Run {
+        /// Configuration file (TOML).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Robot (or simulator) address, overriding the configuration.
+        #[arg(long)]
+        host: Option<std::net::Ipv4Addr>,
+        /// The trajectory library (JSON, from `fit-bc`).
+        #[arg(long)]
+        library: PathBuf,
+        /// Write one CSV row per tick here.
+        #[arg(long)]
+        telemetry: Option<PathBuf>,
+        /// Prefix of the iceoryx2 service names (several controllers on one machine).
+        #[arg(long, default_value = "")]
+        service_prefix: String,
+        /// Fail instead of warning when SCHED_FIFO, mlockall or CPU pinning fail.
+        #[arg(long)]
+        require_rt: bool,
+        /// Stop after this many seconds (default: until Ctrl-C).
+        #[arg(long)]
+        seconds: Option<f64>,
+    },
+    /// Print timing percentiles of a telemetry CSV and draw its histograms (PNG).
+    Report {
+        /// The telemetry CSV of `run --telemetry`.
+        file: PathBuf,
+    },
     /// Stream a smooth servo trajectory to the robot and count late and missed cycles.
     ServoTest {
         /// Configuration file (TOML).
@@ -123,6 +152,25 @@ fn main() -> anyhow::Result<()> {
         .with_writer(std::io::stderr)
         .init();
     match Cli::parse().command {
+        Command::Run {
+            config,
+            host,
+            library,
+            telemetry,
+            service_prefix,
+            require_rt,
+            seconds,
+        } => {
+            let args = cmd::run::RunArgs {
+                library,
+                telemetry,
+                service_prefix,
+                require_rt,
+                seconds,
+            };
+            cmd::run::run(&load(&config, host)?, args)
+        }
+        Command::Report { file } => cmd::report::run(&file),
         Command::ServoTest {
             config,
             host,

@@ -12,39 +12,26 @@ use lava_bc::{
     geometric_median, Demonstration, ManifestEntry, Planner, PlannerConfig, Primitive,
     TrajectoryFamily, TrajectoryLibrary, LIBRARY_VERSION,
 };
-use serde_json::{json, Value};
+use lava_testkit::bench::{write_report, Measurement};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-struct Report(Vec<Value>);
+struct Report(Vec<Measurement>);
 
 impl Report {
     fn add(&mut self, bench: &str, metric: &str, value: f64, unit: &str) {
-        println!("{bench:<24} {metric:<34} {} {unit}", fmt(value));
         self.0
-            .push(json!({"bench": bench, "metric": metric, "value": value, "unit": unit}));
+            .push(Measurement::new(format!("{bench}: {metric}"), value, unit));
     }
+    /// A figure with the numpy baseline; the ratio is value / baseline, as everywhere.
     fn add_vs(&mut self, bench: &str, metric: &str, value: f64, unit: &str, baseline: f64) {
-        let ratio = baseline / value;
-        println!(
-            "{bench:<24} {metric:<34} {} {unit}  (numpy baseline {} {unit}, ratio {ratio:.2}x)",
-            fmt(value),
-            fmt(baseline)
-        );
         self.0.push(
-            json!({"bench": bench, "metric": metric, "value": value, "unit": unit,
-                           "baseline": baseline, "ratio": ratio}),
+            Measurement::new(format!("{bench}: {metric}"), value, unit)
+                .against(baseline)
+                .note("baseline: the same Weiszfeld in numpy, same input"),
         );
-    }
-}
-
-fn fmt(v: f64) -> String {
-    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) {
-        format!("{v:>14.4e}")
-    } else {
-        format!("{v:>14.6}")
     }
 }
 
@@ -104,12 +91,6 @@ fn read_npy_f64(path: &Path) -> Vec<f64> {
         .chunks_exact(8)
         .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
         .collect()
-}
-
-fn bench_dir() -> PathBuf {
-    std::env::var_os("LAVA_BENCH_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../out/bench"))
 }
 
 fn main() {
@@ -185,7 +166,7 @@ fn main() {
         .output();
     match output {
         Ok(o) if o.status.success() => {
-            let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+            let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
             let base = v["time_s"].as_f64().unwrap();
             report.add_vs("fit_25x1000x6", "weiszfeld_time", t, "s", base);
             report.add(
@@ -304,13 +285,6 @@ fn main() {
         "ns",
     );
 
-    let dir = bench_dir();
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.canonicalize().unwrap_or(dir).join("bc.json");
-    std::fs::write(
-        &path,
-        serde_json::to_string_pretty(&Value::Array(report.0)).unwrap(),
-    )
-    .unwrap();
+    let path = write_report("bc", &report.0).unwrap();
     println!("wrote {}", path.display());
 }

@@ -2,4 +2,6 @@
 
 pub mod bc;
 pub mod record_demo;
+pub mod report;
+pub mod run;
 pub mod servo_test;

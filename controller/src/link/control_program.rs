@@ -117,12 +117,7 @@ impl Upload {
 
 /// Uploads a script to the controller's script port.
 pub fn upload(addr: SocketAddr, script: &str, timeout: Duration) -> Result<Upload, LinkError> {
-    let mut stream =
-        TcpStream::connect_timeout(&addr, timeout).map_err(|source| LinkError::Connect {
-            what: "script",
-            addr: addr.to_string(),
-            source,
-        })?;
+    let mut stream = super::tcp::connect(addr, timeout, "script")?;
     stream
         .write_all(script.as_bytes())
         .map_err(|source| LinkError::Io {

@@ -19,12 +19,7 @@ pub struct Dashboard {
 impl Dashboard {
     /// Connects and reads the greeting line.
     pub fn connect(addr: SocketAddr, timeout: Duration) -> Result<Dashboard, LinkError> {
-        let stream =
-            TcpStream::connect_timeout(&addr, timeout).map_err(|source| LinkError::Connect {
-                what: WHAT,
-                addr: addr.to_string(),
-                source,
-            })?;
+        let stream = super::tcp::connect(addr, timeout, WHAT)?;
         stream
             .set_read_timeout(Some(timeout))
             .map_err(|source| LinkError::Io { what: WHAT, source })?;

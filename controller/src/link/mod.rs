@@ -5,6 +5,7 @@
 //! - [`control_program`]: the URScript control program template and its upload;
 //! - [`servo`]: the servo input recipe and command packing;
 //! - [`state`]: the robot state and its output recipe;
+//! - [`tcp`]: opening the TCP connections;
 //! - [`error`]: the link's error type, [`LinkError`].
 //!
 //! [`RobotLink::open`] does the whole start-up in order: RTDE set-up and start, dashboard,
@@ -16,6 +17,7 @@ pub mod error;
 pub mod rtde_client;
 pub mod servo;
 pub mod state;
+pub mod tcp;
 
 pub use dashboard::Dashboard;
 pub use error::LinkError;

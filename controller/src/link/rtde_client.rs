@@ -59,21 +59,7 @@ impl RtdeClient {
         timeout: Duration,
         frequency: f64,
     ) -> Result<RtdeClient, LinkError> {
-        let stream =
-            TcpStream::connect_timeout(&addr, timeout).map_err(|source| LinkError::Connect {
-                what: WHAT,
-                addr: addr.to_string(),
-                source,
-            })?;
-        stream.set_nodelay(true).map_err(io_err)?;
-        stream.set_read_timeout(Some(timeout)).map_err(io_err)?;
-        let mut setup = Setup {
-            stream,
-            rx: StreamBuffer::new(64 * 1024, DEFAULT_MAX_PACKAGE),
-            version: ProtocolVersion::V2,
-            timeout,
-        };
-        setup.negotiate()?;
+        let mut setup = Setup::open(addr, timeout)?;
         let controller = setup.controller_version()?;
         let output = setup.outputs(frequency)?;
         let servo = setup.inputs(SERVO_VARIABLES)?;
@@ -196,7 +182,7 @@ impl RtdeClient {
 
     /// Sends one servoj command.
     pub fn send_servo(&mut self, cmd: &ServoCommand) -> Result<(), LinkError> {
-        let n = servo::encode_servo(&self.servo, cmd, &mut self.tx, self.version)?;
+        let n = servo::encode_servo(&self.servo, cmd, &mut self.tx)?;
         self.send(n)
     }
 
@@ -207,7 +193,7 @@ impl RtdeClient {
 
     /// Sends a bare command (clear, servo stop, stop script).
     pub fn send_command(&mut self, code: i32, deceleration: f64) -> Result<(), LinkError> {
-        let n = servo::encode_command(&self.servo, code, deceleration, &mut self.tx, self.version)?;
+        let n = servo::encode_command(&self.servo, code, deceleration, &mut self.tx)?;
         self.send(n)
     }
 
@@ -270,6 +256,20 @@ struct Setup {
 }
 
 impl Setup {
+    /// Connects and negotiates the protocol version.
+    fn open(addr: SocketAddr, timeout: Duration) -> Result<Setup, LinkError> {
+        let stream = super::tcp::connect(addr, timeout, WHAT)?;
+        stream.set_read_timeout(Some(timeout)).map_err(io_err)?;
+        let mut setup = Setup {
+            stream,
+            rx: StreamBuffer::new(64 * 1024, DEFAULT_MAX_PACKAGE),
+            version: ProtocolVersion::V2,
+            timeout,
+        };
+        setup.negotiate()?;
+        Ok(setup)
+    }
+
     fn request(&mut self, msg: ClientMessage<'_>) -> Result<(), LinkError> {
         let mut buf = [0u8; 4096];
         let n = msg.encode(&mut buf, self.version)?;
@@ -364,17 +364,21 @@ impl Setup {
     }
 
     fn outputs(&mut self, frequency: f64) -> Result<Recipe, LinkError> {
-        let names = STATE_VARIABLES.join(",");
+        self.output_recipe(frequency, &STATE_VARIABLES.join(","))
+    }
+
+    /// Sets up an output recipe of `names` (the frequency is dropped under protocol v1).
+    fn output_recipe(&mut self, frequency: f64, names: &str) -> Result<Recipe, LinkError> {
         let v2 = self.version == ProtocolVersion::V2;
         self.request(ClientMessage::SetupOutputs {
             frequency: v2.then_some(frequency),
-            names: &names,
+            names,
         })?;
         let (id, types) = self.reply(PackageType::SetupOutputs, "setup outputs", |m| match m {
             ServerMessage::SetupOutputs { recipe_id, types } => Ok((recipe_id, types.to_owned())),
             other => Err(unexpected("setup outputs", &other)),
         })?;
-        Ok(Recipe::from_reply(id, &names, &types)?)
+        Ok(Recipe::from_reply(id, names, &types)?)
     }
 
     fn inputs(&mut self, names: &str) -> Result<Recipe, LinkError> {
@@ -415,28 +419,6 @@ pub fn probe_outputs(
     timeout: Duration,
     names: &str,
 ) -> Result<Recipe, LinkError> {
-    let stream =
-        TcpStream::connect_timeout(&addr, timeout).map_err(|source| LinkError::Connect {
-            what: WHAT,
-            addr: addr.to_string(),
-            source,
-        })?;
-    stream.set_read_timeout(Some(timeout)).map_err(io_err)?;
-    let mut setup = Setup {
-        stream,
-        rx: StreamBuffer::new(16 * 1024, DEFAULT_MAX_PACKAGE),
-        version: ProtocolVersion::V2,
-        timeout,
-    };
-    setup.negotiate()?;
-    let v2 = setup.version == ProtocolVersion::V2;
-    setup.request(ClientMessage::SetupOutputs {
-        frequency: v2.then_some(125.0),
-        names,
-    })?;
-    let (id, types) = setup.reply(PackageType::SetupOutputs, "setup outputs", |m| match m {
-        ServerMessage::SetupOutputs { recipe_id, types } => Ok((recipe_id, types.to_owned())),
-        other => Err(unexpected("setup outputs", &other)),
-    })?;
-    Ok(Recipe::from_reply(id, names, &types)?)
+    let mut setup = Setup::open(addr, timeout)?;
+    setup.output_recipe(125.0, names)
 }

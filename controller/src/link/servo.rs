@@ -4,7 +4,7 @@
 //! serve both clients: `input_int_register_0` the command, `input_double_register_0..5` q,
 //! 6 speed, 7 acceleration, 8 t, 9 lookahead time, 10 gain.
 
-use lava_rtde::{EncodeError, ProtocolVersion, Recipe, Value};
+use lava_rtde::{EncodeError, Recipe, Value};
 
 /// The servo recipe's variables.
 pub const SERVO_VARIABLES: &str = "input_int_register_0,input_double_register_0,input_double_register_1,input_double_register_2,input_double_register_3,input_double_register_4,input_double_register_5,input_double_register_6,input_double_register_7,input_double_register_8,input_double_register_9,input_double_register_10";
@@ -39,7 +39,6 @@ pub fn encode_servo(
     recipe: &Recipe,
     cmd: &ServoCommand,
     out: &mut [u8],
-    v: ProtocolVersion,
 ) -> Result<usize, EncodeError> {
     let q = cmd.q;
     let values = [
@@ -56,7 +55,7 @@ pub fn encode_servo(
         Value::Double(cmd.lookahead),
         Value::Double(cmd.gain),
     ];
-    recipe.encode(&values, out, v)
+    recipe.encode(&values, out)
 }
 
 /// Packs a bare command (clear, servo stop, stop script) with the servo recipe; the double
@@ -66,10 +65,9 @@ pub fn encode_command(
     code: i32,
     deceleration: f64,
     out: &mut [u8],
-    v: ProtocolVersion,
 ) -> Result<usize, EncodeError> {
     let mut values = [Value::Double(0.0); 12];
     values[0] = Value::Int32(code);
     values[1] = Value::Double(deceleration);
-    recipe.encode(&values, out, v)
+    recipe.encode(&values, out)
 }

@@ -1,12 +1,15 @@
-//! Configuration of `lava-controller` (`config/controller*.toml`): the robot link and the servo
-//! control program.
+//! Configuration of `lava-controller` (`config/controller*.toml`): the robot link, the servo
+//! control program, and (in their own modules) `[limits]`, `[executor]` and `[rt]`.
 //!
 //! Checked bounds follow URScript's `servoj`: lookahead time 0.03..=0.2 s, gain 100..=2000; the
 //! servo rate is 125 or 500 Hz (CB3 or e-Series).
 
 use crate::check::{in_range, int_in_range, ipv4};
 use crate::error::FieldError;
+use crate::executor::{ExecutorParams, ExecutorRaw};
+use crate::limits::{LimitsRaw, SafetyLimits};
 use crate::load::Validate;
+use crate::rt::{RtParams, RtRaw};
 use serde::Deserialize;
 use std::net::Ipv4Addr;
 use std::time::Duration;
@@ -19,6 +22,12 @@ pub struct ControllerFile {
     pub robot: RobotRaw,
     /// `[servo]`.
     pub servo: ServoRaw,
+    /// `[limits]`.
+    pub limits: LimitsRaw,
+    /// `[executor]`.
+    pub executor: ExecutorRaw,
+    /// `[rt]`.
+    pub rt: RtRaw,
 }
 
 /// `[robot]` as written.
@@ -119,6 +128,12 @@ pub struct ControllerConfig {
     pub robot: RobotLink,
     /// The servo parameters.
     pub servo: ServoParams,
+    /// The safety filter's limits.
+    pub limits: SafetyLimits,
+    /// The feeding cycle's poses and timings.
+    pub executor: ExecutorParams,
+    /// Real-time settings of the control thread.
+    pub rt: RtParams,
 }
 
 impl Default for ControllerConfig {
@@ -144,7 +159,13 @@ impl Validate for ControllerFile {
                 limit: "125 (CB3) or 500 (e-Series)".to_owned(),
             });
         }
+        let limits = self.limits.validate()?;
+        let executor = self.executor.validate()?;
+        let rt = self.rt.validate()?;
         Ok(ControllerConfig {
+            limits,
+            executor,
+            rt,
             robot: RobotLink {
                 host: ipv4("robot.host", &r.host)?,
                 rtde_port: r.rtde_port,

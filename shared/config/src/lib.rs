@@ -9,12 +9,18 @@
 pub mod check;
 pub mod controller;
 pub mod error;
+pub mod executor;
+pub mod limits;
 pub mod load;
+pub mod rt;
 pub mod sim;
 
 pub use controller::{ControllerConfig, ControllerFile, RobotLink, ServoParams};
 pub use error::{ConfigError, FieldError};
+pub use executor::ExecutorParams;
+pub use limits::SafetyLimits;
 pub use load::{from_file, from_str, Validate};
+pub use rt::RtParams;
 pub use sim::{SimConfig, SimFile};
 
 use std::path::Path;
@@ -25,7 +31,7 @@ pub enum AnyConfig {
     /// `sim*.toml`.
     Sim(SimConfig),
     /// `controller*.toml`.
-    Controller(ControllerConfig),
+    Controller(Box<ControllerConfig>),
 }
 
 /// Loads any file of `config/`, choosing the schema by its name.
@@ -34,7 +40,7 @@ pub fn load_any(file: &Path) -> Result<AnyConfig, ConfigError> {
     if name.starts_with("sim") {
         from_file::<SimFile>(file).map(AnyConfig::Sim)
     } else if name.starts_with("controller") {
-        from_file::<ControllerFile>(file).map(AnyConfig::Controller)
+        from_file::<ControllerFile>(file).map(|c| AnyConfig::Controller(Box::new(c)))
     } else {
         Err(ConfigError::Parse {
             file: file.to_path_buf(),

@@ -69,3 +69,36 @@ fn nan_and_joint_limits_are_refused() {
         .unwrap_err();
     assert!(err.to_string().contains("125 (CB3) or 500"), "{err}");
 }
+
+#[test]
+fn controller_file_defaults_match_the_code_defaults() {
+    let path = config_dir().join("controller.toml");
+    let from_file = lava_config::from_file::<ControllerFile>(&path).unwrap();
+    assert_eq!(from_file, lava_config::ControllerConfig::default());
+}
+
+#[test]
+fn limits_are_checked_with_named_fields() {
+    let bad = [
+        ("[limits]\nmax_velocity = [1.0, 1.0, 9.0, 1.0, 1.0, 1.0]\n", "limits.max_velocity[2]"),
+        ("[limits]\nmax_acceleration = [1.0, 1.0, 1.0, 1.0, 1.0, nan]\n", "limits.max_acceleration[5]"),
+        ("[limits]\njoint_min = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]\njoint_max = [0.5, 1.0, 1.0, 1.0, 1.0, 1.0]\n", "limits.joint_max[0]"),
+        ("[limits]\ntip_min = [0.0, 0.0, 0.5]\ntip_max = [1.0, 1.0, 0.5]\n", "limits.tip_max[2]"),
+        ("[executor]\nmove_velocity = 0.0\n", "executor.move_velocity"),
+        ("[executor]\ntransfer_q = [0.0, 0.0, 0.0, 0.0, 0.0, 7.0]\n", "executor.transfer_q[5]"),
+        ("[rt]\npriority = 120\n", "rt.priority"),
+        ("[rt]\ncpu = -2\n", "rt.cpu"),
+    ];
+    for (text, field) in bad {
+        let err = from_str::<ControllerFile>(text, Path::new("c.toml")).unwrap_err();
+        assert!(err.to_string().contains(field), "{text}: {err}");
+    }
+}
+
+#[test]
+fn rt_cpu_minus_one_means_not_pinned() {
+    let c = from_str::<ControllerFile>("[rt]\ncpu = -1\n", Path::new("c.toml")).unwrap();
+    assert_eq!(c.rt.cpu, None);
+    let c = from_str::<ControllerFile>("[rt]\ncpu = 1\n", Path::new("c.toml")).unwrap();
+    assert_eq!(c.rt.cpu, Some(1));
+}

@@ -3,6 +3,10 @@
 use crate::header::Header;
 use iceoryx2::prelude::ZeroCopySend;
 
+/// The wire kind of a heartbeat: "vision is alive, no new decision". It carries no
+/// primitive, is never refused and only refreshes the controller's vision-staleness watchdog.
+pub const HEARTBEAT: u32 = 100;
+
 /// The kinds of command, as the numbers carried in [`PrimitiveCommand::kind`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u32)]
@@ -63,6 +67,16 @@ impl PrimitiveCommand {
     /// The bowl-done command.
     pub fn bowl_done(header: Header) -> Self {
         Self::new(header, CommandKind::BowlDone, [0.0; 3])
+    }
+
+    /// A heartbeat (see [`HEARTBEAT`]).
+    pub fn heartbeat(header: Header) -> Self {
+        PrimitiveCommand {
+            header,
+            kind: HEARTBEAT,
+            reserved: 0,
+            params: [0.0; 3],
+        }
     }
 
     /// A command of a known kind.

@@ -6,7 +6,8 @@
 //! - [`status`]: [`ControllerStatus`] (controller -> everyone);
 //! - [`telemetry`]: [`TickTelemetry`], one per control tick;
 //! - [`validate`]: [`validate_command`] and the typed refusal reasons [`CommandRefusal`];
-//! - [`service`]: the service names.
+//! - [`service`]: the service names;
+//! - [`ports`]: opening publishers and subscribers with one set of service settings.
 //!
 //! Invariants: every payload is `#[repr(C)]`, fixed-size and holds no pointer, so it can live
 //! in shared memory ([`iceoryx2::prelude::ZeroCopySend`]). Fields a peer process writes that
@@ -16,6 +17,7 @@
 
 pub mod command;
 pub mod header;
+pub mod ports;
 pub mod service;
 pub mod status;
 pub mod telemetry;

@@ -27,9 +27,7 @@ fn main() -> std::io::Result<()> {
     );
     let values: Vec<Value> = state.fields().iter().map(|t| t.zero()).collect();
     let mut wire = [0u8; 512];
-    let n = state
-        .encode(&values, &mut wire, ProtocolVersion::V2)
-        .unwrap_or(0);
+    let n = state.encode(&values, &mut wire).unwrap_or(0);
     let servo = Recipe::new(
         Some(2),
         std::iter::once(Int32).chain([Double; 11]).collect(),
@@ -54,15 +52,14 @@ fn main() -> std::io::Result<()> {
     let (decode_ns, decode_allocs) = allocations_during(|| ns_per_iter(ITERS, decode));
     let (encode_ns, encode_allocs) = allocations_during(|| {
         ns_per_iter(ITERS, || {
-            let _ =
-                black_box(servo.encode(black_box(&servo_values), &mut out, ProtocolVersion::V2));
+            let _ = black_box(servo.encode(black_box(&servo_values), &mut out));
         })
     });
     let copy_ns = ns_per_iter(ITERS, || {
         copy[..n].copy_from_slice(black_box(&wire[..n]));
         black_box(&copy);
     });
-    let servo_len = servo.package_len(ProtocolVersion::V2);
+    let servo_len = servo.package_len();
     let report = [
         Measurement::new("decode state package (12 fields)", decode_ns, "ns/pkg")
             .against(copy_ns)

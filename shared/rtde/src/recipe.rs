@@ -10,7 +10,6 @@ use crate::error::{DecodeError, EncodeError, RecipeError};
 use crate::field::{FieldType, Value};
 use crate::header::PackageType;
 use crate::package::{split_names, write_package};
-use crate::version::ProtocolVersion;
 
 /// The layout of one data package.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -22,7 +21,8 @@ pub struct Recipe {
 }
 
 impl Recipe {
-    /// A recipe with these field types. `id` is absent for protocol v1 outputs.
+    /// A recipe with these field types. `id` is absent for protocol v1 outputs; when present,
+    /// every data package of the recipe starts with it.
     pub fn new(id: Option<u8>, fields: Vec<FieldType>) -> Recipe {
         let mut offsets = Vec::with_capacity(fields.len());
         let mut at = 0;
@@ -89,9 +89,10 @@ impl Recipe {
         self.payload_len
     }
 
-    /// Bytes of a whole data package of this recipe under protocol `v`.
-    pub fn package_len(&self, v: ProtocolVersion) -> usize {
-        let id = usize::from(self.id.is_some() && v == ProtocolVersion::V2);
+    /// Bytes of a whole data package of this recipe. Input recipes always carry their id;
+    /// output recipes carry none under protocol v1 (build them with `id: None` there).
+    pub fn package_len(&self) -> usize {
+        let id = usize::from(self.id.is_some());
         crate::header::HEADER_LEN + id + self.payload_len
     }
 
@@ -137,12 +138,7 @@ impl Recipe {
     }
 
     /// Encodes a whole data package with these values (one per field, in order) into `out`.
-    pub fn encode(
-        &self,
-        values: &[Value],
-        out: &mut [u8],
-        v: ProtocolVersion,
-    ) -> Result<usize, EncodeError> {
+    pub fn encode(&self, values: &[Value], out: &mut [u8]) -> Result<usize, EncodeError> {
         if values.len() != self.fields.len() {
             return Err(EncodeError::FieldCount {
                 expected: self.fields.len(),
@@ -150,7 +146,7 @@ impl Recipe {
             });
         }
         write_package(out, PackageType::DataPackage, |w| {
-            if let (Some(id), ProtocolVersion::V2) = (self.id, v) {
+            if let Some(id) = self.id {
                 w.u8(id)?;
             }
             for (index, (ty, value)) in self.fields.iter().zip(values).enumerate() {
@@ -162,14 +158,9 @@ impl Recipe {
     }
 
     /// Encodes a whole data package from an already packed payload (after the recipe id).
-    pub fn encode_payload(
-        &self,
-        payload: &[u8],
-        out: &mut [u8],
-        v: ProtocolVersion,
-    ) -> Result<usize, EncodeError> {
+    pub fn encode_payload(&self, payload: &[u8], out: &mut [u8]) -> Result<usize, EncodeError> {
         write_package(out, PackageType::DataPackage, |w| {
-            if let (Some(id), ProtocolVersion::V2) = (self.id, v) {
+            if let Some(id) = self.id {
                 w.u8(id)?;
             }
             w.bytes(payload)

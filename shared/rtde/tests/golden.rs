@@ -203,7 +203,7 @@ fn data_packages_both_directions() {
     let recipe = Recipe::new(Some(1), vec![FieldType::Double, FieldType::Int32]);
     let mut buf = [0u8; 64];
     let n = recipe
-        .encode(&[Value::Double(1.5), Value::Int32(-2)], &mut buf, V2)
+        .encode(&[Value::Double(1.5), Value::Int32(-2)], &mut buf)
         .unwrap();
     let golden = [
         0, 16, b'U', 1, 0x3f, 0xf8, 0, 0, 0, 0, 0, 0, 0xff, 0xff, 0xff, 0xfe,
@@ -219,8 +219,13 @@ fn data_packages_both_directions() {
 
     // v1 outputs carry no recipe id.
     let v1 = Recipe::new(None, vec![FieldType::Uint32]);
-    let n = v1.encode(&[Value::Uint32(7)], &mut buf, V1).unwrap();
+    let n = v1.encode(&[Value::Uint32(7)], &mut buf).unwrap();
     assert_eq!(&buf[..n], &[0, 7, b'U', 0, 0, 0, 7]);
+
+    // Inputs carry their recipe id in v1 too.
+    let input = Recipe::new(Some(2), vec![FieldType::Int32]);
+    let n = input.encode(&[Value::Int32(11)], &mut buf).unwrap();
+    assert_eq!(&buf[..n], &[0, 8, b'U', 2, 0, 0, 0, 11]);
 
     // A client's servo command: input recipe 2, command 11.
     check_client(
@@ -255,7 +260,7 @@ fn every_vector_type_packs_big_endian() {
         Value::Uint8(200),
     ];
     let mut buf = [0u8; 128];
-    let n = recipe.encode(&values, &mut buf, V2).unwrap();
+    let n = recipe.encode(&values, &mut buf).unwrap();
     assert_eq!(n, 3 + 1 + 24 + 24 + 24 + 8 + 1 + 1);
     assert_eq!(&buf[4..12], &1.0f64.to_be_bytes());
     assert_eq!(&buf[28..32], &[0xff, 0xff, 0xff, 0xff]);

@@ -31,9 +31,7 @@ fn data_packages_decode_and_encode_without_allocating() {
     let recipe = state_recipe();
     let values: Vec<Value> = recipe.fields().iter().map(|t| t.zero()).collect();
     let mut wire = [0u8; 512];
-    let n = recipe
-        .encode(&values, &mut wire, ProtocolVersion::V2)
-        .unwrap();
+    let n = recipe.encode(&values, &mut wire).unwrap();
     let servo = Recipe::new(
         Some(2),
         std::iter::once(FieldType::Int32)
@@ -75,9 +73,7 @@ fn data_packages_decode_and_encode_without_allocating() {
                 }
             }
             rx.consume(len);
-            sum += servo
-                .encode(&servo_values, &mut out, ProtocolVersion::V2)
-                .unwrap() as f64;
+            sum += servo.encode(&servo_values, &mut out).unwrap() as f64;
         }
         sum
     });

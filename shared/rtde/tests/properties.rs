@@ -90,15 +90,17 @@ proptest! {
 
     #[test]
     fn data_packages_round_trip(values in prop::collection::vec(value(), 0..40), id in any::<u8>(), v in version()) {
-        let recipe = Recipe::new(Some(id), values.iter().map(Value::field_type).collect());
+        // An output recipe: protocol v1 outputs carry no recipe id.
+        let recipe_id = (v == ProtocolVersion::V2).then_some(id);
+        let recipe = Recipe::new(recipe_id, values.iter().map(Value::field_type).collect());
         let mut buf = [0u8; 4096];
-        let n = recipe.encode(&values, &mut buf, v).unwrap();
-        prop_assert_eq!(n, recipe.package_len(v));
+        let n = recipe.encode(&values, &mut buf).unwrap();
+        prop_assert_eq!(n, recipe.package_len());
         let f = split_frame(&buf[..n], DEFAULT_MAX_PACKAGE).unwrap().unwrap();
         let ServerMessage::Data { recipe_id, payload } = ServerMessage::decode(f.kind, f.payload, v).unwrap() else {
             panic!("not a data package");
         };
-        prop_assert_eq!(recipe_id, (v == ProtocolVersion::V2).then_some(id));
+        prop_assert_eq!(recipe_id, recipe.id());
         recipe.check(payload).unwrap();
         for (i, expected) in values.iter().enumerate() {
             prop_assert_eq!(recipe.read(payload, i).unwrap(), *expected);

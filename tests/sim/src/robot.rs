@@ -40,8 +40,10 @@ pub struct ServoTarget {
     pub gain: f64,
 }
 
-/// Targets that can arrive within one period (more are dropped and counted).
-const QUEUE: usize = 16;
+/// Targets that can arrive within one period (more are dropped and counted). A loaded host
+/// can stall the simulator's clock for tens of milliseconds while a client keeps streaming;
+/// 256 targets are half a second at 500 Hz.
+const QUEUE: usize = 256;
 
 /// Counters for tests and the dashboard's `sim stats`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -171,10 +171,8 @@ impl Session {
         self.scratch
             .extend(o.sources.iter().map(|s| outputs::read(robot, *s)));
         let at = out.len();
-        out.resize(at + o.recipe.package_len(self.version), 0);
-        let n = o
-            .recipe
-            .encode(&self.scratch, &mut out[at..], self.version)?;
+        out.resize(at + o.recipe.package_len(), 0);
+        let n = o.recipe.encode(&self.scratch, &mut out[at..])?;
         out.truncate(at + n);
         Ok(true)
     }
@@ -226,8 +224,9 @@ impl Session {
         }
         let complete = fields.len() == split_names(names).count();
         self.output_failed = !complete;
+        let v2 = self.version == ProtocolVersion::V2;
         self.output = complete.then(|| OutputRecipe {
-            recipe: Recipe::new(Some(1), fields),
+            recipe: Recipe::new(v2.then_some(1), fields),
             sources,
             every,
         });

@@ -72,9 +72,7 @@ fn rtde_round_trips(host: Ipv4Addr) -> Vec<f64> {
     let mut samples = Vec::with_capacity(ROUNDS);
     let mut tx = [0u8; 64];
     for k in 1..=ROUNDS as i32 {
-        let n = in_recipe
-            .encode(&[Value::Int32(k)], &mut tx, ProtocolVersion::V2)
-            .unwrap_or(0);
+        let n = in_recipe.encode(&[Value::Int32(k)], &mut tx).unwrap_or(0);
         let t0 = Instant::now();
         s.write_all(&tx[..n]).unwrap_or(());
         'wait: loop {

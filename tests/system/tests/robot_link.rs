@@ -23,7 +23,8 @@ fn config(host: Ipv4Addr) -> ControllerConfig {
 fn servo_stream_at_500_hz_for_10_seconds() {
     let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 101), &[]);
     let cfg = config(sim.host);
-    let r = servo_test::run(&cfg, Duration::from_secs(10)).expect("servo test");
+    let r = servo_test::run(&cfg, Duration::from_secs(10))
+        .unwrap_or_else(|e| panic!("servo test: {e}; simulator: {}", sim.dashboard("sim stats")));
     println!(
         "servo stream: {} cycles, {} late, {} missed, worst wake-up {:.0} us late, {} state packages, max tracking error {:.4} rad",
         r.cycles, r.late, r.missed, r.worst_late_us, r.packages, r.max_tracking_error

@@ -1,0 +1,123 @@
+//! `lava-controller run`: the feeding controller. Loads the trajectory library, starts the
+//! planner and telemetry threads (their ports first), opens the robot link, then runs the
+//! 500 Hz loop on its own real-time thread until Ctrl-C / SIGTERM (or `--seconds`).
+
+use anyhow::Context;
+use lava_bc::{Planner, PlannerConfig, TrajectoryLibrary};
+use lava_config::ControllerConfig;
+use lava_controller::executor::{Executor, PlanWorker};
+use lava_controller::link::RobotLink;
+use lava_controller::rt::control_loop::{self, LoopParts};
+use lava_controller::rt::ring::TickRing;
+use lava_controller::rt::tick::{TickCore, TickRecord};
+use lava_controller::safety::SafetyFilter;
+use lava_controller::telemetry::TelemetryDrain;
+use lava_msg::service;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Ticks the telemetry ring holds (16 s at 500 Hz).
+const RING_TICKS: usize = 8192;
+
+/// `run`'s options.
+#[derive(Debug)]
+pub struct RunArgs {
+    /// The trajectory library (JSON, from `fit-bc`).
+    pub library: PathBuf,
+    /// Telemetry CSV to write.
+    pub telemetry: Option<PathBuf>,
+    /// Prefix of the iceoryx2 service names ("" = the standard names).
+    pub service_prefix: String,
+    /// Fail when real-time set-up fails.
+    pub require_rt: bool,
+    /// Stop after this long.
+    pub seconds: Option<f64>,
+}
+
+/// Runs the controller.
+pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
+    let library = TrajectoryLibrary::load(&args.library)
+        .with_context(|| format!("loading the trajectory library {}", args.library.display()))?;
+    let planner = Planner::new(library, PlannerConfig::default()).context("planner")?;
+    let worker = PlanWorker::new(planner, cfg.executor.lift_height);
+    let handoff = Arc::new(worker.new_handoff());
+
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)).context("signal handler")?;
+
+    let planner_stop = Arc::new(AtomicBool::new(false));
+    let planner_thread = worker
+        .spawn(handoff.clone(), planner_stop.clone())
+        .context("planner thread")?;
+    let ring = Arc::new(TickRing::new(RING_TICKS, TickRecord::default()));
+    let drain_stop = Arc::new(AtomicBool::new(false));
+    let p = &args.service_prefix;
+    let drain = TelemetryDrain {
+        file: args.telemetry.clone(),
+        status_service: service::scoped(p, service::CONTROLLER_STATUS),
+        telemetry_service: service::scoped(p, service::TICK_TELEMETRY),
+        status_every_ticks: cfg.rt.status_every_ticks,
+    }
+    .spawn(ring.clone(), drain_stop.clone())
+    .context("telemetry thread")?;
+
+    let link = RobotLink::open(cfg).with_context(|| format!("robot link to {}", cfg.robot.host))?;
+    tracing::info!("control program ready on {}", cfg.robot.host);
+    let executor = Executor::new(cfg.executor, cfg.servo.period_s, handoff);
+    let filter = SafetyFilter::new(cfg.limits, cfg.servo.period_s);
+    let parts = LoopParts {
+        link,
+        core: TickCore::new(executor, filter),
+        cfg: cfg.clone(),
+        ring: ring.clone(),
+        stop: stop.clone(),
+        command_service: service::scoped(p, service::PRIMITIVE_COMMAND),
+        require_rt: args.require_rt,
+    };
+    let rt_thread = std::thread::Builder::new()
+        .name("lava-rt".to_owned())
+        .spawn(move || control_loop::run(parts))
+        .context("real-time thread")?;
+    if let Some(seconds) = args.seconds {
+        let until = Instant::now() + Duration::from_secs_f64(seconds.clamp(0.0, 86_400.0));
+        while Instant::now() < until && !stop.load(Ordering::Relaxed) && !rt_thread.is_finished() {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        stop.store(true, Ordering::SeqCst);
+    }
+    let joined = rt_thread.join();
+    drain_stop.store(true, Ordering::SeqCst);
+    planner_stop.store(true, Ordering::SeqCst);
+    let drained = drain.join();
+    let _ = planner_thread.join();
+    let (link, summary) = match joined {
+        Ok(r) => r.context("control loop")?,
+        Err(_) => anyhow::bail!("the real-time thread panicked"),
+    };
+    let rt = &summary.rt;
+    for failure in &rt.failures {
+        tracing::warn!("real time: {failure}");
+    }
+    println!(
+        "run: {} ticks, {} overruns, {} telemetry records dropped; PREEMPT_RT {}, SCHED_FIFO {:?}, memory locked {}, cpu {:?}; fault {:?}",
+        summary.ticks,
+        summary.overruns,
+        ring.dropped(),
+        rt.preempt_rt,
+        rt.fifo_priority,
+        rt.memory_locked,
+        rt.cpu,
+        summary.fault
+    );
+    if let Ok(d) = drained {
+        println!("telemetry: {} rows, {} status messages", d.rows, d.statuses);
+    }
+    if summary.fault.is_none() {
+        link.close(cfg.robot.timeout)
+            .context("closing the control program")?;
+    }
+    Ok(())
+}

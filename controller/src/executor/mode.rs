@@ -1,0 +1,79 @@
+//! The executor's modes and the data each carries.
+
+use super::handoff::{PlanReady, Slot};
+use super::point_move::PointMove;
+use lava_msg::ControllerState;
+
+/// Where the executor is in the feeding cycle. Times are motion-clock seconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    /// Before the first step.
+    Start,
+    /// Moving to the observation pose.
+    ToObservation {
+        /// The move.
+        motion: PointMove,
+        /// Motion time it started.
+        t0: f64,
+    },
+    /// Holding at the observation pose for a command (`done`: the bowl is done).
+    Wait {
+        /// Whether the last command was bowl-done.
+        done: bool,
+    },
+    /// Holding while the worker plans `sequence`.
+    Planning {
+        /// Command sequence.
+        sequence: u64,
+        /// Wall time the request went out, ns.
+        since_ns: u64,
+    },
+    /// Sampling the planned trajectory.
+    Execute {
+        /// Command sequence.
+        sequence: u64,
+        /// The buffer it lives in.
+        slot: Slot,
+        /// The plan's summary.
+        ready: PlanReady,
+        /// Motion time it started.
+        t0: f64,
+    },
+    /// Lifting the spoon, then to the bite-transfer pose, then back (`stage` says which).
+    Move {
+        /// Command sequence.
+        sequence: u64,
+        /// Which leg of the cycle.
+        stage: ControllerState,
+        /// The move.
+        motion: PointMove,
+        /// Motion time it started.
+        t0: f64,
+    },
+    /// Holding at the bite-transfer pose.
+    Transfer {
+        /// Command sequence.
+        sequence: u64,
+        /// Motion time the hold ends.
+        until: f64,
+    },
+    /// The robot stopped being operational: the executor never resumes.
+    Stopped,
+}
+
+impl Mode {
+    /// The status state number of this mode.
+    pub fn state(&self) -> ControllerState {
+        match self {
+            Mode::Start => ControllerState::Starting,
+            Mode::ToObservation { .. } => ControllerState::MoveToObservation,
+            Mode::Wait { done: false } => ControllerState::WaitCommand,
+            Mode::Wait { done: true } => ControllerState::Done,
+            Mode::Planning { .. } => ControllerState::Planning,
+            Mode::Execute { .. } => ControllerState::Execute,
+            Mode::Move { stage, .. } => *stage,
+            Mode::Transfer { .. } => ControllerState::Transfer,
+            Mode::Stopped => ControllerState::Faulted,
+        }
+    }
+}

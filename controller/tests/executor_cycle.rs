@@ -1,0 +1,283 @@
+//! The executor, the plan worker and the safety filter together on a virtual clock, against
+//! the simulator's own arm model and target check (`lava_sim::arm::Arm`).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use common::Rig;
+use lava_controller::executor::{ExecutorOutput, Mode};
+use lava_controller::safety::{SafetyFilter, SafetyOutput, Violation};
+use lava_msg::{CommandRefusal, ControllerState, FaultCode, PrimitiveCommand};
+
+const MAX_TICKS: u64 = 60 * 500;
+
+fn dist(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn to_wait(rig: &mut Rig) {
+    assert!(rig.run_until(MAX_TICKS, |r| r.executor.state()
+        == ControllerState::WaitCommand));
+}
+
+fn cycle(rig: &mut Rig, cmd: PrimitiveCommand) -> (Vec<ControllerState>, f64) {
+    let seq = cmd.header.sequence;
+    let mut states = vec![rig.executor.state()];
+    let mut end_q: Option<[f64; 6]> = None;
+    let mut closest = f64::INFINITY;
+    rig.tick(Some(&cmd));
+    for _ in 0..MAX_TICKS {
+        let s = rig.executor.state();
+        if states.last() != Some(&s) {
+            states.push(s);
+        }
+        if let Mode::Execute { ready, .. } = rig.executor.mode() {
+            end_q = Some(ready.end_q);
+        }
+        if let Some(q) = end_q {
+            closest = closest.min(dist(&rig.arm.q(), &q));
+        }
+        if rig.executor.report().last_finished == seq && s == ControllerState::WaitCommand {
+            break;
+        }
+        let hb = rig
+            .ticks
+            .is_multiple_of(50)
+            .then(|| PrimitiveCommand::heartbeat(rig.header(0)));
+        rig.tick(hb.as_ref());
+    }
+    (states, closest)
+}
+
+fn check_full_cycle(cmd: fn(&Rig) -> PrimitiveCommand) {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    assert!(dist(&rig.arm.q(), &rig.cfg.executor.observation_q) < 1e-3);
+    let c = cmd(&rig);
+    let (states, closest) = cycle(&mut rig, c);
+    use ControllerState::*;
+    assert_eq!(
+        states,
+        vec![
+            WaitCommand,
+            Planning,
+            Execute,
+            Lift,
+            MoveToTransfer,
+            Transfer,
+            Return,
+            WaitCommand
+        ],
+        "refusal {:?}",
+        rig.executor.report().refusal
+    );
+    let report = rig.executor.report();
+    assert_eq!(report.last_finished, c.header.sequence);
+    assert_eq!(report.scoops, 1);
+    assert_eq!(report.refusal, None);
+    assert!(
+        closest < 0.01,
+        "arm came within {closest} rad of the planned end pose"
+    );
+    assert_eq!(rig.sim_violations, 0);
+    assert_eq!(
+        rig.filter.fault(),
+        FaultCode::None,
+        "{:?}",
+        rig.filter.violation()
+    );
+    // Settle: the arm ends at the observation pose.
+    rig.run_until(200, |_| false);
+    assert!(dist(&rig.arm.q(), &rig.cfg.executor.observation_q) < 1e-3);
+}
+
+#[test]
+fn wall_guided_scoop_runs_a_full_cycle() {
+    check_full_cycle(|r| PrimitiveCommand::wall_guided_scoop(r.header(1), 0.03, 0.5));
+}
+
+#[test]
+fn align_runs_a_full_cycle() {
+    check_full_cycle(|r| PrimitiveCommand::align(r.header(1), 0.03, 1.0, 0.02));
+}
+
+#[test]
+fn direct_scoop_runs_a_full_cycle() {
+    check_full_cycle(|r| PrimitiveCommand::direct_scoop(r.header(1), 0.03));
+}
+
+#[test]
+fn a_command_during_execution_waits_its_turn() {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    let a = PrimitiveCommand::direct_scoop(rig.header(1), 0.03);
+    rig.tick(Some(&a));
+    assert!(rig.run_until(MAX_TICKS, |r| r.executor.state()
+        == ControllerState::Execute));
+    let b = PrimitiveCommand::direct_scoop(rig.header(2), 0.02);
+    rig.tick(Some(&b));
+    assert_eq!(rig.executor.report().executing, 1);
+    assert!(rig.run_until(MAX_TICKS, |r| r.executor.report().executing == 2));
+    assert_eq!(rig.executor.report().last_finished, 1);
+    assert!(rig.run_until(MAX_TICKS, |r| r.executor.report().last_finished == 2));
+    assert_eq!(rig.executor.report().scoops, 2);
+    assert_eq!(rig.sim_violations, 0);
+}
+
+#[test]
+fn invalid_commands_are_refused_with_their_reason() {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    let mut unknown = PrimitiveCommand::bowl_done(rig.header(3));
+    unknown.kind = 42;
+    let mut stale = PrimitiveCommand::direct_scoop(rig.header(4), 0.03);
+    stale.header.capture_ns -= 10_000_000_000;
+    let cases = [
+        (
+            PrimitiveCommand::wall_guided_scoop(rig.header(1), f64::NAN, 0.5),
+            CommandRefusal::NotFinite,
+        ),
+        (
+            PrimitiveCommand::direct_scoop(rig.header(2), 3.0),
+            CommandRefusal::OutOfRange,
+        ),
+        (unknown, CommandRefusal::UnknownKind),
+        (stale, CommandRefusal::Stale),
+    ];
+    for (cmd, why) in cases {
+        rig.tick(Some(&cmd));
+        let r = rig.executor.report();
+        assert_eq!(
+            (r.last_refused, r.refusal),
+            (cmd.header.sequence, Some(why))
+        );
+        assert_eq!(rig.executor.state(), ControllerState::WaitCommand);
+    }
+    // A parameter the message check allows but the planner cannot reach.
+    let unreachable = PrimitiveCommand::wall_guided_scoop(rig.header(5), 0.09, 0.5);
+    rig.tick(Some(&unreachable));
+    assert!(rig.run_until(500, |r| r.executor.report().last_refused == 5));
+    assert_eq!(
+        rig.executor.report().refusal,
+        Some(CommandRefusal::PlanFailed)
+    );
+    assert_eq!(rig.executor.state(), ControllerState::WaitCommand);
+    assert_eq!(rig.executor.report().scoops, 0);
+    assert_eq!(rig.sim_violations, 0);
+}
+
+#[test]
+fn bowl_done_is_reported_done() {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    rig.tick(Some(&PrimitiveCommand::bowl_done(rig.header(9))));
+    assert_eq!(rig.executor.state(), ControllerState::Done);
+    assert_eq!(rig.executor.report().last_finished, 9);
+}
+
+#[test]
+fn silence_while_waiting_is_reported_as_vision_stale_and_the_arm_holds() {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    let hold = rig.executor.target();
+    for _ in 0..600 {
+        let out = rig.tick(None);
+        assert_eq!(out, SafetyOutput::Servo(hold));
+    }
+    assert!(rig.executor.report().vision_stale);
+    rig.tick(Some(&PrimitiveCommand::heartbeat(rig.header(1))));
+    assert!(!rig.executor.report().vision_stale);
+}
+
+#[test]
+fn a_committed_trajectory_completes_without_vision() {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    rig.tick(Some(&PrimitiveCommand::direct_scoop(rig.header(1), 0.03)));
+    for _ in 0..MAX_TICKS {
+        if rig.executor.report().last_finished == 1 {
+            break;
+        }
+        rig.tick(None);
+    }
+    assert_eq!(rig.executor.report().last_finished, 1);
+    assert_eq!(rig.sim_violations, 0);
+}
+
+#[test]
+fn a_protective_stop_mid_trajectory_stops_for_good() {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    rig.tick(Some(&PrimitiveCommand::direct_scoop(rig.header(1), 0.03)));
+    assert!(rig.run_until(MAX_TICKS, |r| r.executor.state()
+        == ControllerState::Execute));
+    rig.run_until(100, |_| false);
+    let out = rig.executor.step(
+        rig.now_ns,
+        &{
+            let mut s = rig.state;
+            s.safety_mode = 3;
+            s
+        },
+        None,
+    );
+    assert_eq!(out, ExecutorOutput::Stop);
+    let mut s = rig.state;
+    s.safety_mode = 3;
+    assert_eq!(rig.filter.filter(&s, out), SafetyOutput::Stop);
+    assert_eq!(rig.filter.fault(), FaultCode::ProtectiveStop);
+    // Back to normal: neither resumes.
+    for _ in 0..100 {
+        assert_eq!(rig.tick(None), SafetyOutput::Stop);
+    }
+    assert_eq!(rig.executor.state(), ControllerState::Faulted);
+    assert_eq!(rig.sim_violations, 0);
+}
+
+#[test]
+fn a_violating_target_becomes_a_controlled_stop_within_limits() {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    rig.tick(Some(&PrimitiveCommand::direct_scoop(rig.header(1), 0.03)));
+    assert!(rig.run_until(MAX_TICKS, |r| r.executor.state()
+        == ControllerState::Execute));
+    rig.run_until(300, |_| false);
+    let state = rig.state;
+    let filter: &mut SafetyFilter = &mut rig.filter;
+    let mut jump = rig.executor.target();
+    jump[0] += 0.05;
+    let first = filter.filter(&state, ExecutorOutput::Servo(jump));
+    assert!(filter.is_stopping());
+    assert_eq!(filter.violation(), Some(Violation::Velocity { joint: 0 }));
+    assert_ne!(first, SafetyOutput::Servo(jump));
+    // The stop's own targets pass the simulator's check, and it ends faulted.
+    let mut out = first;
+    let mut ticks = 0;
+    while let SafetyOutput::Servo(q) = out {
+        assert!(rig.arm.check_target(&q, 0.002).is_ok());
+        rig.arm.servo(q, 0.002, 0.1);
+        rig.arm.step();
+        out = rig.filter.filter(&state, ExecutorOutput::Servo(jump));
+        ticks += 1;
+        assert!(ticks < 1000);
+    }
+    assert!(rig.filter.is_faulted());
+    assert_eq!(rig.filter.fault(), FaultCode::SafetyLimit);
+    assert_eq!(
+        rig.filter.filter(&state, ExecutorOutput::Hold(jump)),
+        SafetyOutput::Stop
+    );
+}
+
+#[test]
+fn a_target_outside_the_workspace_box_is_refused() {
+    let mut cfg = lava_config::ControllerConfig::default();
+    cfg.limits.tip_max[2] = 0.2; // the observation pose's tip is higher than this
+    let mut rig = Rig::with_config(cfg);
+    rig.run_until(MAX_TICKS, |r| r.filter.is_faulted());
+    assert_eq!(rig.filter.violation(), Some(Violation::Workspace));
+    assert_eq!(rig.sim_violations, 0);
+}

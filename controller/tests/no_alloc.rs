@@ -1,0 +1,65 @@
+//! 100 000 ticks of the executor and the safety filter allocate nothing: full feeding cycles
+//! of every primitive (planned on a real worker thread, which may allocate: the counter is
+//! per thread), refused commands, heartbeats and vision silence.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use common::Rig;
+use lava_controller::executor::PlanWorker;
+use lava_msg::{ControllerState, PrimitiveCommand};
+use lava_testkit::{allocations_during, CountingAllocator};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[global_allocator]
+static ALLOC: CountingAllocator = CountingAllocator;
+
+const TICKS: u64 = 100_000;
+
+#[test]
+fn executor_and_safety_filter_allocate_nothing_over_100k_ticks() {
+    let mut cfg = lava_config::ControllerConfig::default();
+    cfg.executor.plan_timeout = std::time::Duration::from_secs(60);
+    let mut rig = Rig::with_config(cfg);
+    let stop = Arc::new(AtomicBool::new(false));
+    let worker: PlanWorker = rig.worker.clone();
+    let thread = worker.spawn(rig.handoff.clone(), stop.clone()).unwrap();
+    let mut next_seq = 1u64;
+    let mut finished_before = 0;
+    let (_, allocations) = allocations_during(|| {
+        for i in 0..TICKS {
+            let state = rig.executor.state();
+            if state == ControllerState::Planning {
+                // The worker thread plans in real time; the virtual clock must not outrun it.
+                std::thread::sleep(std::time::Duration::from_micros(200));
+            }
+            let cmd = if state == ControllerState::WaitCommand && i.is_multiple_of(7) {
+                let h = rig.header(next_seq);
+                next_seq += 1;
+                Some(match next_seq % 5 {
+                    0 => PrimitiveCommand::wall_guided_scoop(h, 0.03, 0.5),
+                    1 => PrimitiveCommand::align(h, 0.03, 1.0, 0.02),
+                    2 => PrimitiveCommand::direct_scoop(h, f64::NAN),
+                    3 => PrimitiveCommand::direct_scoop(h, 0.03),
+                    _ => PrimitiveCommand::wall_guided_scoop(h, 0.03, -0.4),
+                })
+            } else if i.is_multiple_of(50) && (i / 20_000).is_multiple_of(2) {
+                Some(PrimitiveCommand::heartbeat(rig.header(0)))
+            } else {
+                None
+            };
+            rig.tick_with(cmd.as_ref(), false);
+            finished_before = rig.executor.report().scoops;
+        }
+    });
+    stop.store(true, Ordering::Relaxed);
+    thread.join().unwrap();
+    assert_eq!(allocations, 0, "the tick allocated");
+    assert!(
+        finished_before >= 4,
+        "only {finished_before} cycles completed"
+    );
+    assert_eq!(rig.sim_violations, 0);
+    assert!(!rig.filter.is_faulted(), "{:?}", rig.filter.violation());
+}

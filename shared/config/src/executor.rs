@@ -1,0 +1,109 @@
+//! `[executor]` of `controller*.toml`: the poses and timings of the feeding cycle.
+//!
+//! Invariants after validation: poses are finite joint vectors within +-2 pi; speeds,
+//! accelerations and durations are positive and bounded.
+
+use crate::check::{in_range, joints};
+use crate::error::FieldError;
+use serde::Deserialize;
+use std::time::Duration;
+
+/// `[executor]` as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExecutorRaw {
+    /// The observation pose (camera over the bowl), rad.
+    pub observation_q: [f64; 6],
+    /// The bite-transfer pose, rad.
+    pub transfer_q: [f64; 6],
+    /// How high the spoon lifts after a primitive, m.
+    pub lift_height: f64,
+    /// How long the arm holds at the bite-transfer pose, s.
+    pub transfer_hold_s: f64,
+    /// Peak joint speed of the point-to-point moves, rad/s.
+    pub move_velocity: f64,
+    /// Peak joint acceleration of the point-to-point moves, rad/s^2.
+    pub move_acceleration: f64,
+    /// While waiting, the command stream counts as stale after this long without a message, s.
+    pub vision_stale_after_s: f64,
+    /// Commands captured longer ago than this are refused, s.
+    pub command_max_age_s: f64,
+    /// A plan not ready after this long is refused, s.
+    pub plan_timeout_s: f64,
+}
+
+impl Default for ExecutorRaw {
+    fn default() -> Self {
+        use std::f64::consts::FRAC_PI_2;
+        ExecutorRaw {
+            observation_q: [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0],
+            transfer_q: [0.6, -1.4, 1.3, -1.5, -FRAC_PI_2, 0.0],
+            lift_height: 0.08,
+            transfer_hold_s: 0.5,
+            move_velocity: 0.8,
+            move_acceleration: 2.0,
+            vision_stale_after_s: 1.0,
+            command_max_age_s: 2.0,
+            plan_timeout_s: 3.0,
+        }
+    }
+}
+
+/// The checked executor parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExecutorParams {
+    /// Observation pose, rad.
+    pub observation_q: [f64; 6],
+    /// Bite-transfer pose, rad.
+    pub transfer_q: [f64; 6],
+    /// Lift height, m.
+    pub lift_height: f64,
+    /// Hold at the transfer pose.
+    pub transfer_hold: Duration,
+    /// Point-to-point peak speed, rad/s.
+    pub move_velocity: f64,
+    /// Point-to-point peak acceleration, rad/s^2.
+    pub move_acceleration: f64,
+    /// Vision staleness bound.
+    pub vision_stale_after: Duration,
+    /// Command age bound.
+    pub command_max_age: Duration,
+    /// Planning time bound.
+    pub plan_timeout: Duration,
+}
+
+impl ExecutorRaw {
+    /// Checks every field.
+    pub fn validate(self) -> Result<ExecutorParams, FieldError> {
+        let tau = std::f64::consts::TAU;
+        let secs = |field: &str, v: f64, min: f64, max: f64| {
+            in_range(field, v, min, max).map(Duration::from_secs_f64)
+        };
+        Ok(ExecutorParams {
+            observation_q: joints("executor.observation_q", self.observation_q, tau)?,
+            transfer_q: joints("executor.transfer_q", self.transfer_q, tau)?,
+            lift_height: in_range("executor.lift_height", self.lift_height, 0.0, 0.3)?,
+            transfer_hold: secs("executor.transfer_hold_s", self.transfer_hold_s, 0.0, 60.0)?,
+            move_velocity: in_range("executor.move_velocity", self.move_velocity, 0.01, 3.0)?,
+            move_acceleration: in_range(
+                "executor.move_acceleration",
+                self.move_acceleration,
+                0.01,
+                20.0,
+            )?,
+            vision_stale_after: secs(
+                "executor.vision_stale_after_s",
+                self.vision_stale_after_s,
+                0.01,
+                60.0,
+            )?,
+            command_max_age: secs(
+                "executor.command_max_age_s",
+                self.command_max_age_s,
+                0.01,
+                60.0,
+            )?,
+            plan_timeout: secs("executor.plan_timeout_s", self.plan_timeout_s, 0.01, 60.0)?,
+        })
+    }
+}

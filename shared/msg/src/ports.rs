@@ -1,0 +1,93 @@
+//! Opening LAVA's iceoryx2 ports with one set of service settings, so that every process
+//! opens compatible services.
+//!
+//! Invariant: publishers and subscribers of one service are always created through
+//! [`publisher`] and [`subscriber`], with the same buffer and history settings.
+
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::*;
+use std::fmt::Debug;
+use thiserror::Error;
+
+/// A publisher of `T` between processes.
+pub type IpcPublisher<T> = Publisher<ipc::Service, T, ()>;
+/// A subscriber of `T` between processes.
+pub type IpcSubscriber<T> = Subscriber<ipc::Service, T, ()>;
+/// An iceoryx2 node between processes.
+pub type IpcNode = Node<ipc::Service>;
+
+/// Samples a subscriber buffers (the newest win when it overflows).
+pub const SUBSCRIBER_BUFFER: usize = 16;
+/// Publishers a service admits (a restarted publisher may overlap a dead one until cleanup).
+pub const MAX_PUBLISHERS: usize = 4;
+/// Subscribers a service admits.
+pub const MAX_SUBSCRIBERS: usize = 8;
+
+/// An iceoryx2 step that failed.
+#[derive(Debug, Error)]
+#[error("iceoryx2 {step} for `{service}`: {message}")]
+pub struct PortOpenError {
+    /// Which step.
+    pub step: &'static str,
+    /// The service (empty for the node).
+    pub service: String,
+    /// iceoryx2's error.
+    pub message: String,
+}
+
+fn err(step: &'static str, service: &str, e: impl Debug) -> PortOpenError {
+    PortOpenError {
+        step,
+        service: service.to_owned(),
+        message: format!("{e:?}"),
+    }
+}
+
+/// A node for this process.
+pub fn node() -> Result<IpcNode, PortOpenError> {
+    NodeBuilder::new()
+        .create::<ipc::Service>()
+        .map_err(|e| err("node", "", e))
+}
+
+fn service<T: Debug + ZeroCopySend + 'static>(
+    node: &IpcNode,
+    name: &str,
+) -> Result<
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
+    PortOpenError,
+> {
+    let service_name = ServiceName::new(name).map_err(|e| err("service name", name, e))?;
+    node.service_builder(&service_name)
+        .publish_subscribe::<T>()
+        .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+        .enable_safe_overflow(true)
+        .max_publishers(MAX_PUBLISHERS)
+        .max_subscribers(MAX_SUBSCRIBERS)
+        .open_or_create()
+        .map_err(|e| err("open or create service", name, e))
+}
+
+/// A publisher on service `name`.
+pub fn publisher<T: Debug + ZeroCopySend + 'static>(
+    node: &IpcNode,
+    name: &str,
+) -> Result<IpcPublisher<T>, PortOpenError> {
+    service::<T>(node, name)?
+        .publisher_builder()
+        .create()
+        .map_err(|e| err("publisher", name, e))
+}
+
+/// A subscriber on service `name`, connected to the publishers present now.
+pub fn subscriber<T: Debug + ZeroCopySend + 'static>(
+    node: &IpcNode,
+    name: &str,
+) -> Result<IpcSubscriber<T>, PortOpenError> {
+    service::<T>(node, name)?
+        .subscriber_builder()
+        .buffer_size(SUBSCRIBER_BUFFER)
+        .create()
+        .map_err(|e| err("subscriber", name, e))
+}
