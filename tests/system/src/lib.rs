@@ -4,6 +4,8 @@
 //! Each test picks its own address (127.0.0.N), since the simulator's ports are the real
 //! controller's fixed ones; several simulators then run side by side.
 
+pub mod controller;
+
 use std::io::{BufRead, BufReader, Write};
 use std::net::{Ipv4Addr, TcpStream};
 use std::path::PathBuf;
