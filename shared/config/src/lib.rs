@@ -4,8 +4,10 @@
 //! rejecting unknown keys; [`Validate::validate`] turns it into a checked struct whose every
 //! number is inside its documented bounds. Errors name the file, the field, the value and the
 //! limit ([`ConfigError`]). Which schema a file has follows from its name: `sim*.toml` is a
-//! [`SimConfig`], `controller*.toml` a [`ControllerConfig`].
+//! [`SimConfig`], `controller*.toml` a [`ControllerConfig`], `world*.toml` a [`WorldConfig`]
+//! (the simulated bowl world and its wrist camera).
 
+pub mod camera;
 pub mod check;
 pub mod controller;
 pub mod error;
@@ -14,7 +16,9 @@ pub mod limits;
 pub mod load;
 pub mod rt;
 pub mod sim;
+pub mod world;
 
+pub use camera::CameraConfig;
 pub use controller::{ControllerConfig, ControllerFile, RobotLink, ServoParams};
 pub use error::{ConfigError, FieldError};
 pub use executor::ExecutorParams;
@@ -22,6 +26,7 @@ pub use limits::SafetyLimits;
 pub use load::{from_file, from_str, Validate};
 pub use rt::RtParams;
 pub use sim::{SimConfig, SimFile};
+pub use world::{FoodKind, PrimitiveClass, WorldConfig, WorldFile};
 
 use std::path::Path;
 
@@ -32,6 +37,8 @@ pub enum AnyConfig {
     Sim(SimConfig),
     /// `controller*.toml`.
     Controller(Box<ControllerConfig>),
+    /// `world*.toml`.
+    World(Box<WorldConfig>),
 }
 
 /// Loads any file of `config/`, choosing the schema by its name.
@@ -41,10 +48,12 @@ pub fn load_any(file: &Path) -> Result<AnyConfig, ConfigError> {
         from_file::<SimFile>(file).map(AnyConfig::Sim)
     } else if name.starts_with("controller") {
         from_file::<ControllerFile>(file).map(|c| AnyConfig::Controller(Box::new(c)))
+    } else if name.starts_with("world") {
+        from_file::<WorldFile>(file).map(|c| AnyConfig::World(Box::new(c)))
     } else {
         Err(ConfigError::Parse {
             file: file.to_path_buf(),
-            message: "unknown configuration kind: the name must start with `sim` or `controller`"
+            message: "unknown configuration kind: the name must start with `sim`, `controller` or `world`"
                 .to_owned(),
         })
     }
