@@ -123,10 +123,15 @@ pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStar
                 link_fault = Some(FaultCode::StaleState);
             }
         }
-        // Newest command: drain the subscriber, keep the last.
+        // Newest command: drain the subscriber, keep the last real command (a heartbeat only
+        // when nothing else came: it must not hide a command that arrived with it).
         let mut newest: Option<PrimitiveCommand> = None;
         while let Ok(Some(sample)) = commands.receive() {
-            newest = Some(*sample.payload());
+            let cmd = *sample.payload();
+            let is_heartbeat = cmd.kind == lava_msg::command::HEARTBEAT;
+            if !is_heartbeat || newest.is_none_or(|n| n.kind == lava_msg::command::HEARTBEAT) {
+                newest = Some(cmd);
+            }
         }
         let state = *link.rtde.state();
         let out = core.tick(woke, &state, newest.as_ref(), link_fault);

@@ -45,29 +45,36 @@ pub fn check_target(
     prev_v: &[f64; 6],
 ) -> Result<[f64; 6], Violation> {
     let mut v = [0.0; 6];
-    for joint in 0..6 {
-        let (x, x0, v0) = (q[joint], prev_q[joint], prev_v[joint]);
+    let joints = q
+        .iter()
+        .zip(prev_q)
+        .zip(prev_v)
+        .zip(limits.joint_min.iter().zip(&limits.joint_max))
+        .zip(limits.max_velocity.iter().zip(&limits.max_acceleration))
+        .zip(v.iter_mut());
+    for (joint, (((((x, x0), v0), (lo, hi)), (vmax, amax)), out)) in joints.enumerate() {
         if !x.is_finite() {
             return Err(Violation::NotFinite { joint });
         }
-        if x < limits.joint_min[joint] || x > limits.joint_max[joint] {
+        if x < lo || x > hi {
             return Err(Violation::Position { joint });
         }
         let vj = (x - x0) / dt;
-        if vj.abs() > limits.max_velocity[joint] * (1.0 + SLACK) {
+        if vj.abs() > vmax * (1.0 + SLACK) {
             return Err(Violation::Velocity { joint });
         }
-        if ((vj - v0) / dt).abs() > limits.max_acceleration[joint] * (1.0 + SLACK) {
+        if ((vj - v0) / dt).abs() > amax * (1.0 + SLACK) {
             return Err(Violation::Acceleration { joint });
         }
-        v[joint] = vj;
+        *out = vj;
     }
     let tip = arm.tool_pose(q).translation.vector;
-    for axis in 0..3 {
-        let p = tip[axis];
-        if !(p >= limits.tip_min[axis] && p <= limits.tip_max[axis]) {
-            return Err(Violation::Workspace);
-        }
+    let inside = tip
+        .iter()
+        .zip(limits.tip_min.iter().zip(&limits.tip_max))
+        .all(|(p, (lo, hi))| *p >= *lo && *p <= *hi);
+    if !inside {
+        return Err(Violation::Workspace);
     }
     Ok(v)
 }

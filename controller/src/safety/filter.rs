@@ -127,19 +127,25 @@ impl SafetyFilter {
         let mut q = prev_q;
         let mut v = prev_v;
         let mut moving = false;
-        for j in 0..6 {
-            let dv = self.limits.max_acceleration[j] * self.dt;
-            v[j] = if v[j] > dv {
-                v[j] - dv
-            } else if v[j] < -dv {
-                v[j] + dv
+        let l = &self.limits;
+        let bounds = l
+            .max_acceleration
+            .iter()
+            .zip(l.joint_min.iter().zip(&l.joint_max));
+        for (((qj, vj), q0), (amax, (lo, hi))) in
+            q.iter_mut().zip(v.iter_mut()).zip(&prev_q).zip(bounds)
+        {
+            let dv = amax * self.dt;
+            *vj = if *vj > dv {
+                *vj - dv
+            } else if *vj < -dv {
+                *vj + dv
             } else {
                 0.0
             };
-            moving |= v[j] != 0.0;
-            let next = prev_q[j] + v[j] * self.dt;
+            moving |= *vj != 0.0;
             // Never decelerate past a position limit: clamp (the speed limit still holds).
-            q[j] = next.clamp(self.limits.joint_min[j], self.limits.joint_max[j]);
+            *qj = (q0 + *vj * self.dt).max(*lo).min(*hi);
         }
         self.prev = Some((q, v));
         if !moving {

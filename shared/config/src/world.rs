@@ -345,6 +345,28 @@ fn positive_fail(field: &str, value: String, limit: String) -> FieldError {
     }
 }
 
+/// Where chunks of edge `chunk_size` may be centred on the bowl's floor, one layer: a square
+/// grid of pitch 1.5 chunk edges inside the floor less half a chunk, in the bowl frame (x, y).
+/// The validation's capacity and the simulator's placement both use it.
+pub fn chunk_slots(bowl: &BowlConfig, chunk_size: f64) -> Vec<[f64; 2]> {
+    let pitch = chunk_size * 1.5;
+    let usable = bowl.floor_radius - 0.5 * chunk_size;
+    let mut slots = Vec::new();
+    if usable <= 0.0 {
+        return slots;
+    }
+    let k = (usable / pitch).floor() as i64;
+    for i in -k..=k {
+        for j in -k..=k {
+            let (x, y) = (i as f64 * pitch, j as f64 * pitch);
+            if x * x + y * y <= usable * usable {
+                slots.push([x, y]);
+            }
+        }
+    }
+    slots
+}
+
 fn bowl(b: BowlRaw) -> Result<BowlConfig, FieldError> {
     let diameter = in_range("bowl.diameter", b.diameter, 0.05, 0.40)?;
     let floor = in_range("bowl.floor_diameter", b.floor_diameter, 0.02, diameter)?;
@@ -391,15 +413,7 @@ fn food(f: FoodRaw, bowl: &BowlConfig) -> Result<FoodConfig, FieldError> {
         in_range("food.chunks", f.chunks as f64, 0.0, 64.0)?;
         0
     };
-    // One layer of chunks on the floor: a square cell of (chunk_size * 1.5)^2 each, within
-    // the disc of the floor radius less half a chunk.
-    let cell = chunk_size * 1.5;
-    let usable = bowl.floor_radius - 0.5 * chunk_size;
-    let capacity = if usable > 0.0 {
-        (PI * usable * usable / (cell * cell)).floor() as usize
-    } else {
-        0
-    };
+    let capacity = chunk_slots(bowl, chunk_size).len();
     if chunks > capacity {
         return Err(positive_fail(
             "food.chunks",
@@ -418,6 +432,7 @@ fn food(f: FoodRaw, bowl: &BowlConfig) -> Result<FoodConfig, FieldError> {
     }
     for (i, p) in f.chunk_positions.iter().enumerate() {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+        let usable = bowl.floor_radius - 0.5 * chunk_size;
         in_range(
             &format!("food.chunk_positions[{i}]"),
             r,

@@ -9,14 +9,17 @@
 //! step function (virtual clock); [`program`] recognition and emulation of uploaded control
 //! programs; [`session`] one RTDE connection, sans-IO; [`outputs`] variable sources;
 //! [`registers`] the RTDE registers; [`dashboard`] the dashboard language; [`server`] sockets
-//! and threads; [`ticker`] the 500 Hz wall clock.
+//! and threads; [`ticker`] the 500 Hz wall clock; [`scene`] the simulated bowl world (food,
+//! spoon, physics, measurements); [`camera`] the simulated wrist camera.
 
 pub mod arm;
+pub mod camera;
 pub mod dashboard;
 pub mod outputs;
 pub mod program;
 pub mod registers;
 pub mod robot;
+pub mod scene;
 pub mod server;
 pub mod session;
 pub mod ticker;

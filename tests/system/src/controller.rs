@@ -58,12 +58,17 @@ pub fn library() -> PathBuf {
 }
 
 /// The controller configuration the tests use: the simulator at `host`, a noisy-machine
-/// staleness bound and watchdog, a modest real-time priority.
+/// staleness bound and watchdog, a modest real-time priority unless `extra` has its own
+/// `[rt]` section.
 pub fn write_config(dir: &Path, host: Ipv4Addr, extra: &str) -> PathBuf {
     let path = dir.join("controller.toml");
+    let rt = if extra.contains("[rt]") {
+        ""
+    } else {
+        "[rt]\npriority = 20\nlock_memory = false\n"
+    };
     let text = format!(
-        "[robot]\nhost = \"{host}\"\nstale_after_s = 0.25\n\n[servo]\nwatchdog_periods = 100\n\n\
-         [rt]\npriority = 20\nlock_memory = false\n\n{extra}"
+        "[robot]\nhost = \"{host}\"\nstale_after_s = 0.25\n\n[servo]\nwatchdog_periods = 100\n\n{rt}\n{extra}"
     );
     std::fs::write(&path, text).expect("write config");
     path

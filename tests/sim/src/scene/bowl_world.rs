@@ -1,0 +1,341 @@
+//! [`BowlWorld`]: the physics state of the bowl, the food and the spoon, stepped at a fixed
+//! period.
+//!
+//! Invariants: one call of [`BowlWorld::step`] advances the world by exactly `physics.dt`;
+//! the spoon is posed before the step (from joints or a tip pose); broken joints are removed
+//! right after the step that broke them; the food list never changes length.
+
+use crate::scene::bowl::{bowl_pose, BowlBody};
+use crate::scene::error::SceneError;
+use crate::scene::food::{self, Chunk, FoodBody};
+use crate::scene::spoon::Spoon;
+use crate::scene::tally::{Bite, LiftTracker, Tally};
+use lava_config::WorldConfig;
+use lava_kinematics::Ur5e;
+use nalgebra::{Isometry3, Point3};
+use rapier3d::prelude::{IntegrationParameters, PhysicsWorld, Vector};
+
+/// The bowl world.
+pub struct BowlWorld {
+    cfg: WorldConfig,
+    physics: PhysicsWorld,
+    bowl: BowlBody,
+    spoon: Spoon,
+    food: Vec<FoodBody>,
+    chunks: Vec<Chunk>,
+    initial: f64,
+    steps: u64,
+    lift: LiftTracker,
+    bites: Vec<Bite>,
+    tool: Ur5e,
+}
+
+impl std::fmt::Debug for BowlWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BowlWorld")
+            .field("physics", &PhysicsWorldDebug(&self.physics))
+            .field("food", &self.food.len())
+            .field("chunks", &self.chunks.len())
+            .field("steps", &self.steps)
+            .finish()
+    }
+}
+
+impl std::fmt::Debug for PhysicsWorldDebug<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "PhysicsWorld({} bodies)", self.0.bodies.len())
+    }
+}
+
+/// Debug view of the physics world (rapier's is not `Debug`).
+struct PhysicsWorldDebug<'a>(&'a PhysicsWorld);
+
+impl BowlWorld {
+    /// Builds the world with the bowl at its configured pose.
+    pub fn new(cfg: &WorldConfig) -> Result<BowlWorld, SceneError> {
+        BowlWorld::with_bowl_offset(cfg, [0.0, 0.0])
+    }
+
+    /// Builds the world with the bowl moved by `offset` (x, y, m) in the base frame.
+    pub fn with_bowl_offset(cfg: &WorldConfig, offset: [f64; 2]) -> Result<BowlWorld, SceneError> {
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(0.0, 0.0, -9.81);
+        physics.integration_parameters = IntegrationParameters {
+            dt: cfg.dt as f32,
+            num_solver_iterations: cfg.solver_iterations,
+            ..IntegrationParameters::default()
+        };
+        let bowl = BowlBody::insert(&mut physics, &cfg.bowl, bowl_pose(&cfg.bowl, offset));
+        let spawned = food::spawn(&mut physics, &bowl, &cfg.food)?;
+        // The spoon starts well above the bowl, tip down.
+        let park = bowl.pose
+            * Isometry3::from_parts(
+                nalgebra::Translation3::new(0.0, 0.0, cfg.bowl.depth + 0.25),
+                nalgebra::UnitQuaternion::from_axis_angle(
+                    &nalgebra::Vector3::x_axis(),
+                    std::f64::consts::PI,
+                ),
+            );
+        let spoon = Spoon::insert(&mut physics, &cfg.spoon, park);
+        let initial = spawned.bodies.iter().map(|b| b.mass).sum();
+        Ok(BowlWorld {
+            tool: Ur5e::with_tool_length(cfg.spoon.length),
+            cfg: cfg.clone(),
+            physics,
+            bowl,
+            spoon,
+            food: spawned.bodies,
+            chunks: spawned.chunks,
+            initial,
+            steps: 0,
+            lift: LiftTracker::default(),
+            bites: Vec::new(),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &WorldConfig {
+        &self.cfg
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.cfg.dt
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The bowl.
+    pub fn bowl(&self) -> &BowlBody {
+        &self.bowl
+    }
+
+    /// The spoon.
+    pub fn spoon(&self) -> &Spoon {
+        &self.spoon
+    }
+
+    /// The food bodies.
+    pub fn food(&self) -> &[FoodBody] {
+        &self.food
+    }
+
+    /// The chunks.
+    pub fn chunks(&self) -> &[Chunk] {
+        &self.chunks
+    }
+
+    /// The base-frame pose of a food body.
+    pub fn food_pose(&self, body: &FoodBody) -> Isometry3<f64> {
+        crate::scene::convert::to_iso(self.physics.bodies[body.handle].position())
+    }
+
+    /// The base-frame centre of a food body.
+    pub fn food_centre(&self, body: &FoodBody) -> Point3<f64> {
+        food::centre(&self.physics, body)
+    }
+
+    /// The spoon tip pose for the arm's joints.
+    pub fn tip_pose(&self, q: &[f64; 6]) -> Isometry3<f64> {
+        self.tool.tool_pose(q)
+    }
+
+    /// Poses the spoon from the arm's joints for the next step.
+    pub fn set_joints(&mut self, q: &[f64; 6]) {
+        let pose = self.tool.tool_pose(q);
+        self.spoon.pose_next(&mut self.physics, pose);
+    }
+
+    /// Poses the spoon's tip (base frame) for the next step.
+    pub fn set_tip_pose(&mut self, pose: Isometry3<f64>) {
+        self.spoon.pose_next(&mut self.physics, pose);
+    }
+
+    /// Puts the spoon's tip at `pose` at once.
+    pub fn teleport_tip(&mut self, pose: Isometry3<f64>) {
+        self.spoon.teleport(&mut self.physics, pose);
+    }
+
+    /// Advances the world by one period.
+    pub fn step(&mut self) {
+        self.physics.step();
+        self.steps += 1;
+        self.break_joints();
+        let tip = self
+            .bowl
+            .to_bowl(&Point3::from(self.spoon.pose.translation.vector));
+        let b = &self.cfg.bowl;
+        if self.lift.update(
+            [tip.x, tip.y, tip.z],
+            b.rim_radius,
+            b.depth,
+            self.cfg.lift_height,
+        ) {
+            let (mass, chunks) = self.spoon_contents();
+            self.bites.push(Bite {
+                time: self.time(),
+                mass,
+                chunks,
+            });
+        }
+    }
+
+    /// Advances the world by `n` periods with the spoon where it is.
+    pub fn settle(&mut self, n: usize) {
+        let pose = self.spoon.pose;
+        for _ in 0..n {
+            self.set_tip_pose(pose);
+            self.step();
+        }
+    }
+
+    fn break_joints(&mut self) {
+        let dt = self.physics.integration_parameters.dt;
+        let limit = self.cfg.food.break_force as f32 * dt;
+        for chunk in &mut self.chunks {
+            let before = chunk.joints.len();
+            let physics = &mut self.physics;
+            let peak = &mut chunk.peak_force;
+            chunk.joints.retain(|h| {
+                let Some(j) = physics.impulse_joints.get(*h) else {
+                    return false;
+                };
+                let imp = j.impulses;
+                let lin = (imp[0] * imp[0] + imp[1] * imp[1] + imp[2] * imp[2]).sqrt();
+                *peak = peak.max((lin / dt) as f64);
+                if lin > limit {
+                    physics.remove_impulse_joint(*h);
+                    false
+                } else {
+                    true
+                }
+            });
+            if chunk.joints.len() < before {
+                chunk.broken = true;
+            }
+        }
+    }
+
+    fn particle_scale(&self) -> f64 {
+        4.0 * self.cfg.food.particle_radius
+    }
+
+    fn spoon_contents(&self) -> (f64, usize) {
+        let above = self.particle_scale();
+        let mut mass = 0.0;
+        let mut chunks = std::collections::BTreeSet::new();
+        for b in &self.food {
+            if self.spoon.holds(&self.food_centre(b), above) {
+                mass += b.mass;
+                if let Some(c) = b.chunk {
+                    chunks.insert(c);
+                }
+            }
+        }
+        (mass, chunks.len())
+    }
+
+    /// Where a food body is now.
+    pub fn region(&self, body: &FoodBody) -> Region {
+        let p = self.food_centre(body);
+        if self.spoon.holds(&p, self.particle_scale()) {
+            Region::Spoon
+        } else if self.bowl.contains(&p) {
+            Region::Bowl
+        } else {
+            Region::Spilled
+        }
+    }
+
+    /// The measurements now.
+    pub fn tally(&self) -> Tally {
+        let (mut in_spoon, mut in_bowl, mut spilled) = (0.0, 0.0, 0.0);
+        for b in &self.food {
+            match self.region(b) {
+                Region::Spoon => in_spoon += b.mass,
+                Region::Bowl => in_bowl += b.mass,
+                Region::Spilled => spilled += b.mass,
+            }
+        }
+        Tally {
+            time: self.time(),
+            initial: self.initial,
+            in_spoon,
+            in_bowl,
+            spilled,
+            chunks: self.chunks.len(),
+            chunks_broken: self.chunks.iter().filter(|c| c.broken).count(),
+            bites: self.bites.clone(),
+            attempts: self.bites.len(),
+            cleared: in_bowl <= self.cfg.cleared_fraction * self.initial,
+        }
+    }
+
+    /// A fingerprint of the state: every food body's position, bit for bit (for determinism
+    /// checks).
+    pub fn fingerprint(&self) -> Vec<[u32; 3]> {
+        self.food
+            .iter()
+            .map(|b| {
+                let t = self.physics.bodies[b.handle].translation();
+                [t.x.to_bits(), t.y.to_bits(), t.z.to_bits()]
+            })
+            .collect()
+    }
+
+    /// Lowest food centre in the bowl frame (m): below the floor means food tunnelled.
+    pub fn lowest_food(&self) -> f64 {
+        self.food
+            .iter()
+            .map(|b| self.bowl.to_bowl(&self.food_centre(b)).z)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The food level above the inner bottom (m): the 95th percentile of the tops of the
+    /// food bodies in the bowl (0 when the bowl is empty).
+    pub fn food_level(&self) -> f64 {
+        let mut tops: Vec<f64> = self
+            .food
+            .iter()
+            .filter(|b| self.region(b) == Region::Bowl)
+            .map(|b| {
+                let extent = match &b.shape {
+                    crate::scene::FoodShape::Ball { radius } => *radius,
+                    crate::scene::FoodShape::Cuboid { half } => half[2],
+                    crate::scene::FoodShape::Hull { .. } => self.cfg.food.chunk_size * 0.4,
+                };
+                self.bowl.to_bowl(&self.food_centre(b)).z + extent
+            })
+            .collect();
+        if tops.is_empty() {
+            return 0.0;
+        }
+        tops.sort_by(f64::total_cmp);
+        tops[((tops.len() - 1) as f64 * 0.95).round() as usize].max(0.0)
+    }
+
+    /// A short description of the physics world (bodies, joints).
+    pub fn describe(&self) -> String {
+        format!(
+            "{:?}, {} food bodies, {} chunks, {} joints",
+            PhysicsWorldDebug(&self.physics),
+            self.food.len(),
+            self.chunks.len(),
+            self.physics.impulse_joints.len()
+        )
+    }
+}
+
+/// Where a piece of food is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Region {
+    /// In the spoon's dish.
+    Spoon,
+    /// In the bowl.
+    Bowl,
+    /// Neither.
+    Spilled,
+}

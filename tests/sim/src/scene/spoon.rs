@@ -1,0 +1,107 @@
+//! The spoon: a kinematic body at the arm's tool tip.
+//!
+//! Owns [`Spoon`]. Invariants: the body's frame is the tip frame (`flange * (0, 0, length)`),
+//! z along the spoon towards the tip, the dish's open side facing +x; the dish spans
+//! `[-dish_length, 0]` along z and `[-dish_width / 2, dish_width / 2]` along y, its plate lies
+//! just below x = 0 and its rims rise to x = `dish_rim`; the handle runs from the dish back to
+//! the flange. The pose is only ever changed through [`Spoon::pose_next`] (a kinematic target,
+//! so the solver sees the spoon's velocity) or [`Spoon::teleport`].
+
+use crate::scene::convert::to_pose;
+use lava_config::world::SpoonConfig;
+use nalgebra::{Isometry3, Point3};
+use rapier3d::math::Vector;
+use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
+
+/// Plate thickness, m.
+const PLATE: f64 = 0.003;
+
+/// The spoon in the physics world.
+#[derive(Debug, Clone)]
+pub struct Spoon {
+    /// Its shape.
+    pub cfg: SpoonConfig,
+    /// The kinematic body.
+    pub handle: RigidBodyHandle,
+    /// The last commanded tip pose in the base frame.
+    pub pose: Isometry3<f64>,
+    /// The boxes of the spoon (centre, half extents) in the tip frame, for rendering.
+    pub boxes: Vec<([f64; 3], [f64; 3])>,
+}
+
+impl Spoon {
+    /// Inserts the spoon with its tip at `pose`.
+    pub fn insert(world: &mut PhysicsWorld, cfg: &SpoonConfig, pose: Isometry3<f64>) -> Spoon {
+        let handle = world.insert_body(
+            RigidBodyBuilder::kinematic_position_based()
+                .pose(to_pose(&pose))
+                .ccd_enabled(true),
+        );
+        let (l, w, rim) = (cfg.dish_length, cfg.dish_width, cfg.dish_rim);
+        let mut boxes = vec![
+            // Plate.
+            (
+                [-PLATE / 2.0, 0.0, -l / 2.0],
+                [PLATE / 2.0, w / 2.0, l / 2.0],
+            ),
+            // Back rim (towards the flange).
+            ([rim / 2.0, 0.0, -l], [rim / 2.0, w / 2.0, 0.0015]),
+            // Low tip lip, so that food slides in when the tip leads.
+            ([rim / 6.0, 0.0, -0.0015], [rim / 6.0, w / 2.0, 0.0015]),
+        ];
+        for side in [-1.0, 1.0] {
+            boxes.push((
+                [rim / 2.0, side * w / 2.0, -l / 2.0],
+                [rim / 2.0, 0.0015, l / 2.0],
+            ));
+        }
+        let handle_len = (cfg.length - l).max(0.0);
+        if handle_len > 0.0 {
+            boxes.push((
+                [-PLATE / 2.0, 0.0, -l - handle_len / 2.0],
+                [PLATE / 2.0, 0.004, handle_len / 2.0],
+            ));
+        }
+        for (c, h) in &boxes {
+            world.insert_collider(
+                ColliderBuilder::cuboid(h[0] as f32, h[1] as f32, h[2] as f32)
+                    .translation(Vector::new(c[0] as f32, c[1] as f32, c[2] as f32))
+                    .friction(0.4),
+                Some(handle),
+            );
+        }
+        boxes.shrink_to_fit();
+        Spoon {
+            cfg: *cfg,
+            handle,
+            pose,
+            boxes,
+        }
+    }
+
+    /// Sets the tip pose the spoon moves to during the next step.
+    pub fn pose_next(&mut self, world: &mut PhysicsWorld, pose: Isometry3<f64>) {
+        self.pose = pose;
+        world.bodies[self.handle].set_next_kinematic_position(to_pose(&pose));
+    }
+
+    /// Puts the spoon at `pose` at once (no sweep through the food on the way).
+    pub fn teleport(&mut self, world: &mut PhysicsWorld, pose: Isometry3<f64>) {
+        self.pose = pose;
+        let body = &mut world.bodies[self.handle];
+        body.set_position(to_pose(&pose), true);
+        body.set_next_kinematic_position(to_pose(&pose));
+    }
+
+    /// Whether a base-frame point is inside the dish's holding volume (the dish footprint, up
+    /// to two particle diameters `above` the rim).
+    pub fn holds(&self, p: &Point3<f64>, above: f64) -> bool {
+        let t = self.pose.inverse_transform_point(p);
+        let c = &self.cfg;
+        t.x >= -0.002
+            && t.x <= c.dish_rim + above
+            && t.y.abs() <= c.dish_width / 2.0 + 0.002
+            && t.z >= -c.dish_length - 0.002
+            && t.z <= 0.004
+    }
+}

@@ -1,0 +1,135 @@
+//! Scripted scoops in the bowl world: mass conservation, every food kind lifts food, a tilted
+//! full spoon spills.
+
+use lava_config::{FoodKind, WorldConfig};
+use lava_sim::scene::script::{Key, TipScript};
+use lava_sim::scene::{BowlWorld, Tally};
+
+fn world(kind: FoodKind, depth: f64, chunks: usize) -> BowlWorld {
+    let mut cfg = WorldConfig::default();
+    cfg.food.kind = kind;
+    cfg.food.depth = if kind.has_depth() { depth } else { 0.0 };
+    cfg.food.chunks = if kind.has_chunks() { chunks } else { 0 };
+    BowlWorld::new(&cfg).unwrap()
+}
+
+fn level(w: &BowlWorld) -> f64 {
+    let c = &w.config().food;
+    if c.kind.has_depth() {
+        c.depth
+    } else {
+        c.chunk_size
+    }
+}
+
+fn scoop(w: &mut BowlWorld) -> Tally {
+    w.settle(100);
+    let lvl = level(w);
+    let script = TipScript::direct_scoop(lvl, 0.015, w.config().bowl.depth, 0.0);
+    script.play(w, 0.1);
+    w.tally()
+}
+
+fn assert_conserved(t: &Tally) {
+    let sum = t.in_spoon + t.in_bowl + t.spilled;
+    assert!(
+        (sum - t.initial).abs() <= 1e-9 * t.initial.max(1.0),
+        "bowl {} + spoon {} + spilled {} = {sum} != initial {}",
+        t.in_bowl,
+        t.in_spoon,
+        t.spilled,
+        t.initial
+    );
+}
+
+#[test]
+fn mass_is_conserved_over_a_scripted_scoop() {
+    let mut w = world(FoodKind::Cereal, 0.02, 0);
+    let t0 = w.tally();
+    assert!(t0.initial > 0.0);
+    assert_eq!(t0.in_bowl, t0.initial, "all food starts in the bowl");
+    let t = scoop(&mut w);
+    assert_conserved(&t);
+    assert!(
+        w.lowest_food() > -w.config().bowl.wall - 0.002,
+        "food tunnelled through the bowl or the table: lowest centre {}",
+        w.lowest_food()
+    );
+    println!("{t:?}");
+}
+
+#[test]
+fn a_scripted_scoop_of_cereal_lifts_food() {
+    let mut w = world(FoodKind::Cereal, 0.02, 0);
+    let t = scoop(&mut w);
+    assert_eq!(t.attempts, 1, "{t:?}");
+    assert!(t.bites[0].mass > 0.0, "{t:?}");
+}
+
+#[test]
+fn a_scripted_scoop_of_each_food_kind_lifts_some_food() {
+    let mut failures = Vec::new();
+    for kind in FoodKind::ALL {
+        if kind == FoodKind::Cereal {
+            continue; // its own test above
+        }
+        // Soup is deeper than its tofu chunks (2.5 cm), as served.
+        let depth = if kind == FoodKind::SoupTofu {
+            0.04
+        } else {
+            0.02
+        };
+        let mut w = world(kind, depth, 3);
+        let t = if kind.has_chunks() && !kind.has_depth() {
+            w.settle(100);
+            let c = w.chunks()[0].bodies[0];
+            let p = w.bowl().to_bowl(&w.food_centre(&w.food()[c]));
+            let heading = p.y.atan2(p.x);
+            let r = (p.x * p.x + p.y * p.y).sqrt();
+            let size = w.config().food.chunk_size;
+            TipScript::wall_guided(r, size, w.config().bowl.depth, heading, 1.0).play(&mut w, 0.1);
+            w.tally()
+        } else {
+            scoop(&mut w)
+        };
+        assert_conserved(&t);
+        println!("{}: {t:?}", kind.name());
+        if t.attempts != 1 || t.bites[0].mass <= 0.0 {
+            failures.push(format!("{}: {t:?}", kind.name()));
+        }
+    }
+    assert!(failures.is_empty(), "no food lifted: {failures:#?}");
+}
+
+#[test]
+fn tilting_a_full_spoon_spills() {
+    let mut w = world(FoodKind::Cereal, 0.02, 0);
+    let t = scoop(&mut w);
+    let full = t.in_spoon;
+    assert!(full > 0.0, "the scoop must fill the spoon first: {t:?}");
+    assert_eq!(t.spilled, 0.0, "{t:?}");
+    // Carry the spoon out over the table beside the bowl, then roll the dish over.
+    let rim = w.config().bowl.rim_radius;
+    let top = w.config().bowl.depth + 0.12;
+    let key = |t, x, roll| Key {
+        t,
+        p: [x, 0.0, top],
+        heading: 0.0,
+        tilt: -0.15,
+        roll,
+    };
+    let tilt = TipScript {
+        keys: vec![
+            key(0.0, 0.02, 0.0),
+            key(0.8, rim + 0.12, 0.0),
+            key(1.4, rim + 0.12, 2.0),
+        ],
+    };
+    tilt.play(&mut w, 0.6);
+    let after = w.tally();
+    assert_conserved(&after);
+    assert!(
+        after.spilled > 0.0 && after.in_spoon < full,
+        "tilting did not spill: before {t:?}, after {after:?}"
+    );
+}

@@ -1,0 +1,184 @@
+//! Benchmark: the real controller loop (`lava-controller run`, release, SCHED_FIFO 80 when
+//! root) against a real `lava-sim` process.
+//!
+//! 1. Command latency: the bench process publishes 200 bowl-done commands over iceoryx2 and
+//!    times publish -> end of the controller tick that used it (servo package sent; the
+//!    status header's publish time), same CLOCK_MONOTONIC; plus one direct scoop, publish ->
+//!    first servo target of its trajectory (includes planning).
+//! 2. Wake-up latency: the loop's actual - scheduled wake over 10 000 ticks (its telemetry
+//!    CSV), against `cyclictest -t1 -p80 -i2000 -l10000` run right after in the same command;
+//!    ratio at p50 and p99.
+//!
+//! Run with `cargo bench -p lava-system-tests --bench controller_loop` (needs the release
+//! `lava-sim` and `lava-controller`: `cargo build --release -p lava-sim -p lava-controller`).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use lava_controller::rt::clock::now_ns;
+use lava_controller::telemetry::csv_row::parse_timing;
+use lava_msg::{ports, service, ControllerState as S, Header, PrimitiveCommand};
+use lava_system_tests::controller::{ControllerProcess, Watch};
+use lava_system_tests::SimProcess;
+use lava_testkit::bench::{percentile, write_report, Measurement};
+use std::net::Ipv4Addr;
+use std::process::Command;
+use std::time::Duration;
+
+const COMMANDS: u64 = 200;
+const WAKE_TICKS: usize = 10_000;
+
+fn cyclictest(loops: usize) -> Option<Vec<f64>> {
+    let out = Command::new("cyclictest")
+        .args(["-m", "-t1", "-p80", "-i2000", "-q", "-h", "20000"])
+        .arg(format!("-l{loops}"))
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        eprintln!(
+            "cyclictest failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return None;
+    }
+    let mut samples = Vec::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        if line.starts_with('#') {
+            continue;
+        }
+        let mut f = line.split_whitespace();
+        if let (Some(Ok(us)), Some(Ok(count))) = (
+            f.next().map(str::parse::<f64>),
+            f.next().map(str::parse::<usize>),
+        ) {
+            samples.extend(std::iter::repeat_n(us, count));
+        }
+    }
+    (!samples.is_empty()).then_some(samples)
+}
+
+fn main() {
+    let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 130), &[]);
+    let prefix = "lava-bench-130";
+    let mut watch = Watch::new(prefix);
+    let mut ctl = ControllerProcess::start(
+        sim.host,
+        prefix,
+        "[rt]\npriority = 80\nlock_memory = true\n",
+    );
+    assert!(
+        watch.until(Duration::from_secs(30), |s| s.state
+            == S::WaitCommand as u32),
+        "{}",
+        ctl.log_text()
+    );
+    let node = ports::node().unwrap();
+    let commands = ports::publisher::<PrimitiveCommand>(
+        &node,
+        &service::scoped(prefix, service::PRIMITIVE_COMMAND),
+    )
+    .unwrap();
+    std::thread::sleep(Duration::from_millis(200));
+
+    // 1. publish -> the tick that used it.
+    let mut latency = Vec::new();
+    let mut lost = 0u64;
+    let mut seq = 0u64;
+    for _ in 0..COMMANDS {
+        seq += 1;
+        let t = now_ns();
+        let h = Header {
+            sequence: seq,
+            capture_ns: t,
+            publish_ns: t,
+        };
+        commands.send_copy(PrimitiveCommand::bowl_done(h)).unwrap();
+        let this = seq;
+        if !watch.until(Duration::from_secs(2), |s| s.last_finished == this) {
+            eprintln!("command {this} not seen used within 2 s: {:?}", watch.last);
+            lost += 1;
+            continue;
+        }
+        let used = watch.last.unwrap().header.publish_ns;
+        latency.push(used.saturating_sub(t) as f64 / 1e3);
+        std::thread::sleep(Duration::from_millis(7));
+    }
+    // One primitive: publish -> first target of its trajectory.
+    seq += 1;
+    let t = now_ns();
+    let h = Header {
+        sequence: seq,
+        capture_ns: t,
+        publish_ns: t,
+    };
+    commands
+        .send_copy(PrimitiveCommand::direct_scoop(h, 0.03))
+        .unwrap();
+    watch.ticks.clear();
+    assert!(watch.until(Duration::from_secs(10), |s| s.state == S::Execute as u32));
+    watch.poll();
+    let first_target = watch
+        .ticks
+        .iter()
+        .find(|x| x.state == S::Execute as u32)
+        .map(|x| x.header.publish_ns.saturating_sub(t) as f64 / 1e6);
+
+    // 2. wake-up latency of the loop (its telemetry), then cyclictest.
+    std::thread::sleep(Duration::from_secs_f64(WAKE_TICKS as f64 * 0.002));
+    assert!(ctl.interrupt(Duration::from_secs(60)), "{}", ctl.log_text());
+    let text = std::fs::read_to_string(&ctl.telemetry).unwrap();
+    let rows: Vec<_> = text.lines().filter_map(parse_timing).collect();
+    let tail = rows.len().saturating_sub(WAKE_TICKS);
+    let mut wake: Vec<f64> = rows[tail..]
+        .iter()
+        .map(|r| r.woke_ns.saturating_sub(r.scheduled_ns) as f64 / 1e3)
+        .collect();
+    let violations = sim.stat("violations");
+    assert_eq!(violations, 0);
+    let rt_line = ctl
+        .log_text()
+        .lines()
+        .find(|l| l.starts_with("run:"))
+        .unwrap_or("")
+        .to_owned();
+    let cyclic = cyclictest(wake.len());
+
+    let mut m = Vec::new();
+    let note = format!(
+        "{COMMANDS} bowl-done commands; publish -> servo package sent by the tick that used it"
+    );
+    for (name, p) in [("p50", 50.0), ("p99", 99.0), ("max", 100.0)] {
+        let v = percentile(&mut latency, p);
+        println!("command latency {name}: {v:.1} us");
+        m.push(Measurement::new(format!("command publish -> used {name}"), v, "us").note(&note));
+    }
+    if let Some(ms) = first_target {
+        println!("direct scoop publish -> first trajectory target: {ms:.1} ms");
+        m.push(
+            Measurement::new("scoop publish -> first trajectory target", ms, "ms")
+                .note("one direct scoop; includes planning on the planner thread"),
+        );
+    }
+    let n = wake.len();
+    for (name, p) in [("p50", 50.0), ("p99", 99.0)] {
+        let ours = percentile(&mut wake, p);
+        let mut meas = Measurement::new(format!("loop wake-up latency {name}"), ours, "us");
+        match &cyclic {
+            Some(c) => {
+                let base = percentile(&mut c.clone(), p);
+                println!("wake-up latency {name}: loop {ours:.1} us, cyclictest {base:.1} us");
+                meas = meas.against(base).note(format!(
+                    "{n} ticks of the real loop vs cyclictest -t1 -p80 -i2000 (same run); {rt_line}"
+                ));
+            }
+            None => {
+                println!("wake-up latency {name}: loop {ours:.1} us (no cyclictest)");
+                meas = meas.note("cyclictest unavailable (needs root and rt-tests)");
+            }
+        }
+        m.push(meas);
+    }
+    let max = percentile(&mut wake, 100.0);
+    m.push(Measurement::new("loop wake-up latency max", max, "us").note(&rt_line));
+    println!("{rt_line}");
+    let path = write_report("controller_loop", &m).unwrap();
+    println!("wrote {}", path.display());
+}
