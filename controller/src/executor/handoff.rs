@@ -199,3 +199,96 @@ impl PlanHandoff {
         served
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request(sequence: u64, slot: Slot) -> PlanRequest {
+        PlanRequest {
+            sequence,
+            kind: CommandKind::DirectScoop,
+            params: [0.03, 0.0, 0.0],
+            start_q: [0.0; 6],
+            slot,
+        }
+    }
+
+    #[test]
+    fn one_request_at_a_time_and_the_outcome_names_its_buffer() {
+        let h = PlanHandoff::new(
+            PlannedTrajectory::with_capacity(4),
+            PlannedTrajectory::with_capacity(4),
+        );
+        assert_eq!(h.take_outcome(), None);
+        assert!(!h.serve(|_, _| None), "nothing to serve while idle");
+        assert!(h.request(request(1, Slot::B)));
+        assert_eq!(h.phase(), Phase::Requested);
+        assert!(
+            !h.request(request(2, Slot::A)),
+            "a second request while one is out"
+        );
+        assert_eq!(
+            h.take_outcome(),
+            None,
+            "no outcome before the worker served"
+        );
+        let ready = PlanReady {
+            duration: 1.5,
+            end_q: [0.1; 6],
+            lift_q: [0.2; 6],
+        };
+        assert!(h.serve(|req, buf| {
+            assert_eq!((req.sequence, req.slot), (1, Slot::B));
+            assert_eq!(buf.capacity(), 4);
+            Some(ready)
+        }));
+        assert_eq!(h.phase(), Phase::Done);
+        let outcome = h.take_outcome().unwrap();
+        assert_eq!(outcome.sequence, 1);
+        assert_eq!(outcome.slot, Slot::B);
+        assert_eq!(outcome.ready, Some(ready));
+        assert_eq!(h.phase(), Phase::Idle);
+        assert!(h.request(request(2, Slot::A)));
+    }
+
+    #[test]
+    fn works_across_threads() {
+        let h = std::sync::Arc::new(PlanHandoff::new(
+            PlannedTrajectory::with_capacity(4),
+            PlannedTrajectory::with_capacity(4),
+        ));
+        let worker = h.clone();
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let s = stop.clone();
+        let t = std::thread::spawn(move || {
+            while !s.load(Ordering::Relaxed) {
+                worker.serve(|req, _| {
+                    Some(PlanReady {
+                        duration: req.sequence as f64,
+                        end_q: [0.0; 6],
+                        lift_q: [0.0; 6],
+                    })
+                });
+                std::thread::yield_now();
+            }
+        });
+        let mut slot = Slot::A;
+        for seq in 1..=200u64 {
+            while !h.request(request(seq, slot)) {
+                std::thread::yield_now();
+            }
+            let outcome = loop {
+                if let Some(o) = h.take_outcome() {
+                    break o;
+                }
+                std::thread::yield_now();
+            };
+            assert_eq!(outcome.sequence, seq);
+            assert_eq!(outcome.ready.map(|r| r.duration), Some(seq as f64));
+            slot = slot.other();
+        }
+        stop.store(true, Ordering::Relaxed);
+        t.join().unwrap();
+    }
+}

@@ -10,11 +10,12 @@
 //! programs; [`session`] one RTDE connection, sans-IO; [`outputs`] variable sources;
 //! [`registers`] the RTDE registers; [`dashboard`] the dashboard language; [`server`] sockets
 //! and threads; [`ticker`] the 500 Hz wall clock; [`scene`] the simulated bowl world (food,
-//! spoon, physics, measurements); [`camera`] the simulated wrist camera.
+//! spoon, physics, measurements); [`camera`] the simulated wrist camera; [`dataset`] training datasets.
 
 pub mod arm;
 pub mod camera;
 pub mod dashboard;
+pub mod dataset;
 pub mod outputs;
 pub mod program;
 pub mod registers;

@@ -1,4 +1,6 @@
-//! `lava-sim`: the simulated UR5e. `lava-sim serve [--config FILE] [--bind ADDR]`.
+//! `lava-sim`: the simulated UR5e. `lava-sim serve [--config FILE] [--bind ADDR]`;
+//! `lava-sim dataset --task scoopnet|targetnet|depthnet --n N --seed S --out DIR [--world FILE]`;
+//! `lava-sim render-docs --out DIR [--world FILE]` (one image per food kind with its masks).
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
@@ -25,6 +27,40 @@ enum Command {
         #[arg(long)]
         bind: Option<std::net::Ipv4Addr>,
     },
+    /// Render a training dataset from the simulated bowl world.
+    Dataset {
+        /// scoopnet, targetnet or depthnet.
+        #[arg(long)]
+        task: String,
+        /// Number of images.
+        #[arg(long)]
+        n: usize,
+        /// Seed: the same seed gives the same files.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// World configuration (TOML); defaults apply without one.
+        #[arg(long)]
+        world: Option<PathBuf>,
+    },
+    /// Render one image of each food kind, plain and with its masks drawn over it.
+    RenderDocs {
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// World configuration (TOML); defaults apply without one.
+        #[arg(long)]
+        world: Option<PathBuf>,
+    },
+}
+
+fn world_config(path: &Option<PathBuf>) -> anyhow::Result<lava_config::WorldConfig> {
+    Ok(match path {
+        Some(p) => lava_config::from_file::<lava_config::WorldFile>(p)?,
+        None => lava_config::WorldConfig::default(),
+    })
 }
 
 fn main() -> anyhow::Result<()> {
@@ -36,6 +72,34 @@ fn main() -> anyhow::Result<()> {
         .with_writer(std::io::stderr)
         .init();
     match Cli::parse().command {
+        Command::Dataset {
+            task,
+            n,
+            seed,
+            out,
+            world,
+        } => {
+            let task = lava_sim::dataset::Task::parse(&task).with_context(|| {
+                format!("unknown task {task:?}: scoopnet, targetnet or depthnet")
+            })?;
+            let cfg = world_config(&world)?;
+            let report = lava_sim::dataset::write_dataset(&cfg, task, n, seed, &out, true)?;
+            println!(
+                "{}: {} images, {} labels in {}",
+                task.name(),
+                report.images,
+                report.labels,
+                out.display()
+            );
+            Ok(())
+        }
+        Command::RenderDocs { out, world } => {
+            let cfg = world_config(&world)?;
+            for file in lava_sim::dataset::docs::render_docs(&cfg, &out)? {
+                println!("{}", file.display());
+            }
+            Ok(())
+        }
         Command::Serve { config, bind } => {
             let mut cfg = match &config {
                 Some(path) => lava_config::from_file::<lava_config::SimFile>(path)?,

@@ -25,7 +25,7 @@ fn level(w: &BowlWorld) -> f64 {
 fn scoop(w: &mut BowlWorld) -> Tally {
     w.settle(100);
     let lvl = level(w);
-    let script = TipScript::direct_scoop(lvl, 0.015, w.config().bowl.depth, 0.0);
+    let script = TipScript::direct_scoop(lvl, 0.02, w.config().bowl.depth, 0.0);
     script.play(w, 0.1);
     w.tally()
 }

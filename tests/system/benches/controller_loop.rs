@@ -143,7 +143,7 @@ fn main() {
 
     let mut m = Vec::new();
     let note = format!(
-        "{COMMANDS} bowl-done commands; publish -> servo package sent by the tick that used it"
+        "{COMMANDS} bowl-done commands ({lost} not seen used within 2 s); publish -> servo package sent by the tick that used it"
     );
     for (name, p) in [("p50", 50.0), ("p99", 99.0), ("max", 100.0)] {
         let v = percentile(&mut latency, p);

@@ -111,7 +111,14 @@ impl Frame {
     ) -> Frame {
         let camera = model.pose(flange);
         let prims = world_primitives(world, look);
-        let raster = Raster::render(model, &camera, &prims, look.light_dir, look.light, look.ambient);
+        let raster = Raster::render(
+            model,
+            &camera,
+            &prims,
+            look.light_dir,
+            look.light,
+            look.ambient,
+        );
         let (w, h) = (raster.width, raster.height);
         let mut colour = raster.colour;
         if look.blur > 0 {
@@ -178,7 +185,11 @@ fn instances(world: &BowlWorld, ids: &[InstanceId], w: usize) -> Vec<Instance> {
                 ID_SPOON => (InstanceClass::Spoon, None),
                 ID_FOOD => (
                     InstanceClass::Food,
-                    Some(if kind == FoodKind::SoupTofu { FoodKind::Water } else { kind }),
+                    Some(if kind == FoodKind::SoupTofu {
+                        FoodKind::Water
+                    } else {
+                        kind
+                    }),
                 ),
                 c => (
                     InstanceClass::Chunk,

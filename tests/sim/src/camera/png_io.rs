@@ -25,8 +25,11 @@ pub fn write_rgb(path: &Path, width: usize, height: usize, rgb: &[u8]) -> Result
     let mut enc = png::Encoder::new(BufWriter::new(file), width as u32, height as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    let mut w = enc.write_header().map_err(|e| PngError::Encode(name.clone(), e))?;
-    w.write_image_data(rgb).map_err(|e| PngError::Encode(name, e))
+    let mut w = enc
+        .write_header()
+        .map_err(|e| PngError::Encode(name.clone(), e))?;
+    w.write_image_data(rgb)
+        .map_err(|e| PngError::Encode(name, e))
 }
 
 /// The frame with each instance's mask tinted over it and its outline drawn.
@@ -39,8 +42,12 @@ pub fn overlay(frame: &Frame) -> Vec<u8> {
             ID_SPOON => [160, 160, 160],
             ID_FOOD => [255, 200, 0],
             c => {
-                let k = c as u32 * 2_654_435_761;
-                [(k >> 8) as u8 | 64, (k >> 16) as u8 | 32, (k >> 24) as u8 | 64]
+                let k = (c as u32).wrapping_mul(2_654_435_761);
+                [
+                    (k >> 8) as u8 | 64,
+                    (k >> 16) as u8 | 32,
+                    (k >> 24) as u8 | 64,
+                ]
             }
         }
     };
@@ -52,14 +59,16 @@ pub fn overlay(frame: &Frame) -> Vec<u8> {
                 continue;
             }
             let c = colour(id);
-            let edge = [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)].iter().any(|(dx, dy)| {
-                let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                nx < 0
-                    || ny < 0
-                    || nx >= w as i64
-                    || ny >= h as i64
-                    || frame.ids[ny as usize * w + nx as usize] != id
-            });
+            let edge = [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)]
+                .iter()
+                .any(|(dx, dy)| {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    nx < 0
+                        || ny < 0
+                        || nx >= w as i64
+                        || ny >= h as i64
+                        || frame.ids[ny as usize * w + nx as usize] != id
+                });
             for k in 0..3 {
                 let p = &mut out[3 * i + k];
                 *p = if edge {

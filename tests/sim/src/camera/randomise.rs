@@ -79,11 +79,7 @@ impl Randomisation {
         let spoon = jitter(base.spoon, &mut rng);
         let food_shift = [0.0; 3].map(|_| rng.gen_range(-j..=j) * 0.5);
         let lj = cfg.light_jitter as f32;
-        let light_dir = normalise([
-            rng.gen_range(-0.6..0.6),
-            rng.gen_range(-0.6..0.6),
-            1.0,
-        ]);
+        let light_dir = normalise([rng.gen_range(-0.6..0.6), rng.gen_range(-0.6..0.6), 1.0]);
         let light = base.light * (1.0 + rng.gen_range(-lj..=lj));
         let ambient = base.ambient * (1.0 + rng.gen_range(-lj..=lj) * 0.5);
         let noise_sigma = rng.gen_range(0.0..=cfg.noise_sigma as f32);
