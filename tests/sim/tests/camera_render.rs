@@ -2,9 +2,7 @@
 //! and domain randomisation.
 
 use lava_config::{FoodKind, PrimitiveClass, WorldConfig};
-use lava_sim::camera::{
-    CameraModel, Frame, InstanceClass, Randomisation, ID_BOWL, ID_CHUNK0,
-};
+use lava_sim::camera::{CameraModel, Frame, InstanceClass, Randomisation, ID_BOWL, ID_CHUNK0};
 use lava_sim::scene::BowlWorld;
 use nalgebra::Point3;
 
@@ -54,7 +52,11 @@ fn the_bowl_is_seen_centred_from_the_observation_pose() {
         .expect("cereal visible");
     assert!(food.area > 10_000, "{food:?}");
     assert_eq!(f.truth.primitive, PrimitiveClass::Deep);
-    assert!(f.truth.depth_h > 0.01 && f.truth.depth_h < 0.03, "h {}", f.truth.depth_h);
+    assert!(
+        f.truth.depth_h > 0.01 && f.truth.depth_h < 0.03,
+        "h {}",
+        f.truth.depth_h
+    );
 }
 
 #[test]

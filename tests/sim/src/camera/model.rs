@@ -41,11 +41,19 @@ impl CameraModel {
 
     /// The flange pose that puts the camera `height` m above `target` (base frame), looking
     /// straight down, turned by `yaw` about the vertical.
-    pub fn flange_looking_down(&self, target: &Point3<f64>, height: f64, yaw: f64) -> Isometry3<f64> {
+    pub fn flange_looking_down(
+        &self,
+        target: &Point3<f64>,
+        height: f64,
+        yaw: f64,
+    ) -> Isometry3<f64> {
         let camera = Isometry3::from_parts(
             Translation3::new(target.x, target.y, target.z + height),
             UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw)
-                * UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), std::f64::consts::PI),
+                * UnitQuaternion::from_axis_angle(
+                    &nalgebra::Vector3::x_axis(),
+                    std::f64::consts::PI,
+                ),
         );
         camera * self.hand_eye.inverse()
     }

@@ -1,5 +1,5 @@
-//! The documentation images: one frame of each food kind at half resolution, plain and with
-//! its instance masks drawn over it (`tests/sim/docs/<kind>.png`, `<kind>_masks.png`).
+//! The documentation images: one frame of each food kind at half resolution with its
+//! instance masks tinted over it and outlined (`tests/sim/docs/<kind>_masks.png`).
 //!
 //! Owns [`render_docs`]. Invariant: the images are deterministic (fixed seeds, neutral
 //! appearance) so that regenerating them changes nothing unless the renderer does.
@@ -46,11 +46,9 @@ pub fn render_docs(base: &WorldConfig, out: &Path) -> Result<Vec<PathBuf>, Datas
         let flange = cam.flange_looking_down(&Point3::new(x, y, z), 0.32, 0.0);
         let frame = Frame::capture(&world, &cam, &flange, &Randomisation::none());
         let (w, h) = (frame.width, frame.height);
-        for (suffix, rgb) in [("", frame.rgb.clone()), ("_masks", overlay(&frame))] {
-            let path = out.join(format!("{}{suffix}.png", kind.name()));
-            write_rgb(&path, w / 2, h / 2, &half(&rgb, w, h))?;
-            files.push(path);
-        }
+        let path = out.join(format!("{}_masks.png", kind.name()));
+        write_rgb(&path, w / 2, h / 2, &half(&overlay(&frame), w, h))?;
+        files.push(path);
     }
     Ok(files)
 }

@@ -44,8 +44,18 @@ pub fn make(base: &WorldConfig, task: Task, seed: u64, index: u64) -> Result<Sam
     let mut rng = ChaCha8Rng::seed_from_u64(s);
     let kinds: &[FoodKind] = match task {
         Task::ScoopNet => &FoodKind::ALL,
-        Task::TargetNet => &[FoodKind::Tofu, FoodKind::Fruit, FoodKind::SoupTofu, FoodKind::Jelly],
-        Task::DepthNet => &[FoodKind::Cereal, FoodKind::Water, FoodKind::Yogurt, FoodKind::Jelly],
+        Task::TargetNet => &[
+            FoodKind::Tofu,
+            FoodKind::Fruit,
+            FoodKind::SoupTofu,
+            FoodKind::Jelly,
+        ],
+        Task::DepthNet => &[
+            FoodKind::Cereal,
+            FoodKind::Water,
+            FoodKind::Yogurt,
+            FoodKind::Jelly,
+        ],
     };
     let mut cfg = base.clone();
     let kind = *kinds.choose(&mut rng).unwrap_or(&FoodKind::Cereal);

@@ -1,0 +1,42 @@
+//! The bowl world in real time beside the RTDE server: the physics thread follows the
+//! server's arm and keeps stepping while the server runs.
+
+use lava_config::{FoodKind, SimConfig, WorldConfig};
+use lava_sim::scene::{BowlWorld, RealtimeScene};
+use lava_sim::Server;
+use std::net::Ipv4Addr;
+use std::sync::atomic::Ordering;
+use std::time::Duration;
+
+#[test]
+fn the_physics_thread_steps_beside_the_server_and_poses_the_spoon_from_its_arm() {
+    let cfg = SimConfig {
+        bind: Ipv4Addr::new(127, 0, 0, 171),
+        ..SimConfig::default()
+    };
+    let server = Server::start(cfg).unwrap();
+    let mut wcfg = WorldConfig::default();
+    wcfg.food.kind = FoodKind::Tofu;
+    wcfg.food.chunks = 2;
+    let mut rt =
+        RealtimeScene::spawn(server.world.clone(), BowlWorld::new(&wcfg).unwrap()).unwrap();
+    // Wait (without a deadline on speed) until the thread has stepped a little.
+    for _ in 0..500 {
+        if rt.stats.steps.load(Ordering::Relaxed) >= 20 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    rt.stop();
+    let steps = rt.stats.steps.load(Ordering::Relaxed);
+    assert!(steps >= 20, "the physics thread took {steps} steps");
+    let q = server.world.lock().unwrap().robot.arm().q();
+    let w = rt.world.lock().unwrap();
+    assert_eq!(w.steps(), steps);
+    let want = w.tip_pose(&q);
+    let err = (want.translation.vector - w.spoon().pose.translation.vector).norm();
+    assert!(err < 1e-9, "the spoon is not at the server arm's tip");
+    assert_eq!(w.tally().chunks_broken, 0);
+    drop(w);
+    server.shutdown();
+}
