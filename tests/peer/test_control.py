@@ -14,6 +14,8 @@ import sys
 import threading
 import time
 
+from peer_util import bounded
+
 RESULT_PREFIX = "PEER_RESULT "
 
 PERIOD = 0.002  # 500 Hz
@@ -39,30 +41,6 @@ def target_at(q0, i: int):
 # --------------------------------------------------------------------------- child side
 
 
-def _bounded(what: str, timeout: float, fn, *args):
-    """Call a ur_rtde function that can block for minutes inside the C++ library (it waits
-    up to 300 s on some registers, and forever for the first data package). The bindings
-    release the GIL, so a thread with a join timeout can guard it. On a timeout, exit the
-    child with a message saying which call hung."""
-    box = {}
-
-    def call():
-        try:
-            box["value"] = fn(*args)
-        except BaseException as e:  # re-raised in the caller's thread
-            box["error"] = e
-
-    t = threading.Thread(target=call, daemon=True)
-    t.start()
-    t.join(timeout)
-    if t.is_alive():
-        print(f"TIMEOUT: {what} did not return within {timeout} s", flush=True)
-        os._exit(3)
-    if "error" in box:
-        raise box["error"]
-    return box.get("value")
-
-
 def _wait_runtime_state(r, want: int, timeout: float):
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
@@ -77,9 +55,9 @@ def scenario_servo(host: str) -> dict:
     import rtde_receive
 
     t0 = time.monotonic()
-    c = _bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
+    c = bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
     connect_s = time.monotonic() - t0
-    r = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
+    r = bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
     program_running = c.isProgramRunning()
     runtime_before = r.getRuntimeState()
     q0 = list(r.getActualQ())
@@ -108,20 +86,20 @@ def scenario_servo(host: str) -> dict:
         tail.append(list(r.getActualQ()))
         time.sleep(PERIOD)
 
-    servo_stop_ok = bool(_bounded("servoStop()", 5.0, c.servoStop))
+    servo_stop_ok = bool(bounded("servoStop()", 5.0, c.servoStop))
     time.sleep(0.3)
     q_settled = list(r.getActualQ())
     t_stop = time.monotonic()
-    _bounded("stopScript()", 5.0, c.stopScript)
+    bounded("stopScript()", 5.0, c.stopScript)
     stop_script_s = time.monotonic() - t_stop
     stopped_after = _wait_runtime_state(r, 1, 1.0)
     runtime_after = r.getRuntimeState()
     t_disc = time.monotonic()
-    _bounded("c.disconnect()", 5.0, c.disconnect)
+    bounded("c.disconnect()", 5.0, c.disconnect)
     disconnect_s = time.monotonic() - t_disc
     ctrl_connected_after = c.isConnected()
     recv_still_connected = r.isConnected()
-    _bounded("r.disconnect()", 5.0, r.disconnect)
+    bounded("r.disconnect()", 5.0, r.disconnect)
 
     n = len(targets)
     half = n // 2
@@ -170,10 +148,10 @@ def scenario_reconnect(host: str) -> dict:
     import rtde_control
     import rtde_receive
 
-    r = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
+    r = bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
     out = {"sessions": []}
     for _ in range(2):
-        c = _bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
+        c = bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
         running = c.isProgramRunning()
         q = list(r.getActualQ())
         oks = []
@@ -183,15 +161,15 @@ def scenario_reconnect(host: str) -> dict:
             if not oks[-1]:
                 break
             c.waitPeriod(t_cycle)
-        stop_ok = bool(_bounded("servoStop()", 5.0, c.servoStop))
-        _bounded("stopScript()", 5.0, c.stopScript)
+        stop_ok = bool(bounded("servoStop()", 5.0, c.servoStop))
+        bounded("stopScript()", 5.0, c.stopScript)
         stopped_after = _wait_runtime_state(r, 1, 1.0)
-        _bounded("c.disconnect()", 5.0, c.disconnect)
+        bounded("c.disconnect()", 5.0, c.disconnect)
         out["sessions"].append(
             {"running": running, "n_true": sum(oks), "servo_stop_ok": stop_ok, "stopped_after_s": stopped_after}
         )
     out["recv_connected"] = r.isConnected()
-    _bounded("r.disconnect()", 5.0, r.disconnect)
+    bounded("r.disconnect()", 5.0, r.disconnect)
     return out
 
 
@@ -200,9 +178,9 @@ def scenario_watchdog(host: str) -> dict:
     import rtde_control
     import rtde_receive
 
-    c = _bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
-    r = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
-    set_ok = bool(_bounded("setWatchdog(10.0)", 5.0, c.setWatchdog, 10.0))
+    c = bounded("RTDEControlInterface(host)", 15.0, rtde_control.RTDEControlInterface, host)
+    r = bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
+    set_ok = bool(bounded("setWatchdog(10.0)", 5.0, c.setWatchdog, 10.0))
     kicks = []
     end = time.monotonic() + 0.5
     while time.monotonic() < end:
@@ -215,8 +193,8 @@ def scenario_watchdog(host: str) -> dict:
     stopped_after = _wait_runtime_state(r, 1, 2.0)
     quiet_s = time.monotonic() - t_quiet
     running_after = c.isProgramRunning()
-    _bounded("c.disconnect()", 5.0, c.disconnect)
-    _bounded("r.disconnect()", 5.0, r.disconnect)
+    bounded("c.disconnect()", 5.0, c.disconnect)
+    bounded("r.disconnect()", 5.0, r.disconnect)
     return {
         "set_ok": set_ok,
         "kicks_true": sum(kicks),

@@ -14,35 +14,13 @@ import sys
 import threading
 import time
 
+from peer_util import bounded
+
 RESULT_PREFIX = "PEER_RESULT "
 CHILD_TIMEOUT_S = 20.0
 
 
 # --------------------------------------------------------------------------- child side
-
-
-def _bounded(what: str, timeout: float, fn, *args):
-    """Call a ur_rtde function that can block for minutes inside the C++ library (it waits
-    up to 300 s on some registers, and forever for the first data package). The bindings
-    release the GIL, so a thread with a join timeout can guard it. On a timeout, exit the
-    child with a message saying which call hung."""
-    box = {}
-
-    def call():
-        try:
-            box["value"] = fn(*args)
-        except BaseException as e:  # re-raised in the caller's thread
-            box["error"] = e
-
-    t = threading.Thread(target=call, daemon=True)
-    t.start()
-    t.join(timeout)
-    if t.is_alive():
-        print(f"TIMEOUT: {what} did not return within {timeout} s", flush=True)
-        os._exit(3)
-    if "error" in box:
-        raise box["error"]
-    return box.get("value")
 
 
 def _poll_distinct(readers, seconds: float):
@@ -72,7 +50,7 @@ def scenario_receive(host: str) -> dict:
     import rtde_receive
 
     t0 = time.monotonic()
-    r = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
+    r = bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
     connect_s = time.monotonic() - t0
     q_first = list(r.getActualQ())
     q_samples = []
@@ -96,7 +74,7 @@ def scenario_receive(host: str) -> dict:
         "runtime_state": r.getRuntimeState(),
         "connected": r.isConnected(),
     }
-    _bounded("r.disconnect()", 5.0, r.disconnect)
+    bounded("r.disconnect()", 5.0, r.disconnect)
     result["connected_after_disconnect"] = r.isConnected()
     return result
 
@@ -105,17 +83,17 @@ def scenario_multi(host: str) -> dict:
     """Three receivers at once; the 2nd and 3rd connect while the 1st is streaming."""
     import rtde_receive
 
-    r1 = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
+    r1 = bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
     before = _poll_distinct([r1], 0.3)[0]
     ts1_before, wall_before = r1.getTimestamp(), time.monotonic()
-    r2 = _bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
-    r3 = _bounded("RTDEReceiveInterface(host, 125.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 125.0)
+    r2 = bounded("RTDEReceiveInterface(host, 500.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 500.0)
+    r3 = bounded("RTDEReceiveInterface(host, 125.0)", 10.0, rtde_receive.RTDEReceiveInterface, host, 125.0)
     ts1_after, wall_after = r1.getTimestamp(), time.monotonic()
     together = _poll_distinct([r1, r2, r3], 1.0)
     # The same controller clock for every client.
     clock_skew = max(abs(r1.getTimestamp() - r.getTimestamp()) for r in (r2, r3))
     q_diff = max(abs(a - b) for a, b in zip(r1.getActualQ(), r2.getActualQ()))
-    _bounded("r2.disconnect()", 5.0, r2.disconnect)
+    bounded("r2.disconnect()", 5.0, r2.disconnect)
     after_leave = _poll_distinct([r1, r3], 0.5)
     result = {
         "r1_before": _stamp_summary(before),
@@ -127,8 +105,8 @@ def scenario_multi(host: str) -> dict:
         "after_r2_left": [_stamp_summary(s) for s in after_leave],
         "connected": [r1.isConnected(), r3.isConnected()],
     }
-    _bounded("r3.disconnect()", 5.0, r3.disconnect)
-    _bounded("r1.disconnect()", 5.0, r1.disconnect)
+    bounded("r3.disconnect()", 5.0, r3.disconnect)
+    bounded("r1.disconnect()", 5.0, r1.disconnect)
     return result
 
 
