@@ -9,8 +9,8 @@
 use lava_bc::fit::{demo_matrix, fit_family, FitConfig};
 use lava_bc::generator::{generate_family, GeneratorConfig, HOME_JOINTS};
 use lava_bc::{
-    geometric_median, Demonstration, ManifestEntry, Planner, PlannerConfig, Primitive,
-    TrajectoryFamily, TrajectoryLibrary, LIBRARY_VERSION,
+    geometric_median, Demonstration, Planner, PlannerConfig, Primitive, TrajectoryFamily,
+    TrajectoryLibrary, LIBRARY_VERSION,
 };
 use lava_testkit::bench::{write_report, Measurement};
 use std::hint::black_box;
@@ -45,18 +45,6 @@ fn median_time<F: FnMut()>(repeats: usize, mut f: F) -> f64 {
         .collect();
     t.sort_by(f64::total_cmp);
     t[t.len() / 2]
-}
-
-fn to_demo(g: lava_bc::generator::GeneratedDemo) -> Demonstration {
-    Demonstration {
-        path: g.file.clone(),
-        entry: ManifestEntry {
-            file: g.file,
-            meta: g.meta,
-        },
-        times: g.times,
-        joints: g.joints,
-    }
 }
 
 fn write_npy(path: &Path, rows: usize, cols: usize, data: &[f64]) {
@@ -115,7 +103,7 @@ fn main() {
     );
     let mut by_family: Vec<Vec<Demonstration>> = demos
         .into_iter()
-        .map(|v| v.into_iter().map(to_demo).collect())
+        .map(|v| v.into_iter().map(Demonstration::from).collect())
         .collect();
 
     // --- Weiszfeld on 25 demos x 1000 samples x 6 joints.

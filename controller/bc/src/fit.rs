@@ -244,6 +244,31 @@ pub fn fit_demo_set(
     Ok((library, report))
 }
 
+/// Fit a library in memory on `per_family` generated demos of every family (nothing is read
+/// or written): what tests and benchmarks plan with.
+pub fn fit_generated(
+    seed: u64,
+    per_family: usize,
+    generator: &crate::generator::GeneratorConfig,
+    cfg: &FitConfig,
+) -> Result<TrajectoryLibrary, BcError> {
+    let mut library = TrajectoryLibrary {
+        version: LIBRARY_VERSION,
+        samples: cfg.samples.max(2),
+        tool: cfg.tool,
+        families: Vec::new(),
+    };
+    for family in TrajectoryFamily::ALL {
+        let demos: Vec<Demonstration> =
+            crate::generator::generate_family(family, seed, per_family, generator)?
+                .into_iter()
+                .map(Demonstration::from)
+                .collect();
+        library.families.push(fit_family(family, &demos, cfg)?.0);
+    }
+    Ok(library)
+}
+
 /// Read `manifest`, fit every family, write the library to `out`.
 ///
 /// All input is validated first; on any error nothing is written.

@@ -51,7 +51,7 @@ pub use demo_writer::DemoWriter;
 pub use demonstration::Demonstration;
 pub use error::BcError;
 pub use family::TrajectoryFamily;
-pub use fit::{fit_demo_set, fit_library, FitConfig, FitReport};
+pub use fit::{fit_demo_set, fit_generated, fit_library, FitConfig, FitReport};
 pub use generator::{generate_demos, generate_demos_with, GenerateReport, GeneratorConfig};
 pub use library::{LibraryError, TrajectoryLibrary, LIBRARY_VERSION};
 pub use manifest::{DemoMetadata, Manifest, ManifestEntry};

@@ -30,7 +30,7 @@ fn a_corrupted_demo_moves_the_median_far_less_than_the_mean() {
     let demos: Vec<_> = generate_family(TrajectoryFamily::DirectScoop, 5, 9, &cfg)
         .unwrap()
         .into_iter()
-        .map(common::to_demonstration)
+        .map(lava_bc::Demonstration::from)
         .collect();
     let n = 100;
     let dim = n * 6;

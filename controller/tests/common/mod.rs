@@ -3,12 +3,8 @@
 //! simulator's arm model on a virtual clock.
 #![allow(dead_code)]
 
-use lava_bc::fit::fit_family;
-use lava_bc::generator::{generate_family, GeneratorConfig};
-use lava_bc::{
-    Demonstration, FitConfig, ManifestEntry, Planner, PlannerConfig, TrajectoryFamily,
-    TrajectoryLibrary, LIBRARY_VERSION,
-};
+use lava_bc::generator::GeneratorConfig;
+use lava_bc::{fit_generated, FitConfig, Planner, PlannerConfig, TrajectoryLibrary};
 use lava_config::{ControllerConfig, SimConfig};
 use lava_controller::executor::{Executor, ExecutorOutput, PlanHandoff, PlanWorker};
 use lava_controller::link::RobotState;
@@ -24,32 +20,7 @@ pub const T0_NS: u64 = 100_000_000_000;
 pub fn library() -> TrajectoryLibrary {
     static LIB: OnceLock<TrajectoryLibrary> = OnceLock::new();
     LIB.get_or_init(|| {
-        let cfg = FitConfig::default();
-        let mut lib = TrajectoryLibrary {
-            version: LIBRARY_VERSION,
-            samples: cfg.samples,
-            tool: cfg.tool,
-            families: Vec::new(),
-        };
-        for family in TrajectoryFamily::ALL {
-            let demos: Vec<Demonstration> =
-                generate_family(family, 7, 6, &GeneratorConfig::default())
-                    .unwrap()
-                    .into_iter()
-                    .map(|g| Demonstration {
-                        path: g.file.clone(),
-                        entry: ManifestEntry {
-                            file: g.file,
-                            meta: g.meta,
-                        },
-                        times: g.times,
-                        joints: g.joints,
-                    })
-                    .collect();
-            lib.families
-                .push(fit_family(family, &demos, &cfg).unwrap().0);
-        }
-        lib
+        fit_generated(7, 6, &GeneratorConfig::default(), &FitConfig::default()).unwrap()
     })
     .clone()
 }

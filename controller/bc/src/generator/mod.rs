@@ -16,9 +16,10 @@ pub mod variation;
 
 use crate::bowl::BowlPose;
 use crate::demo_writer::DemoWriter;
+use crate::demonstration::Demonstration;
 use crate::error::BcError;
 use crate::family::TrajectoryFamily;
-use crate::manifest::DemoMetadata;
+use crate::manifest::{DemoMetadata, ManifestEntry};
 use crate::spoon::{spoon_orientation, SpoonTool};
 use crate::waypoint_path::WaypointPath;
 use lava_kinematics::Ur5e;
@@ -83,6 +84,21 @@ pub struct GeneratedDemo {
     pub times: Vec<f64>,
     /// Joints (rad).
     pub joints: Vec<[f64; 6]>,
+}
+
+impl From<GeneratedDemo> for Demonstration {
+    /// The demo as if read back from its file (its path is the file name it would have).
+    fn from(g: GeneratedDemo) -> Self {
+        Demonstration {
+            path: g.file.clone(),
+            entry: ManifestEntry {
+                file: g.file,
+                meta: g.meta,
+            },
+            times: g.times,
+            joints: g.joints,
+        }
+    }
 }
 
 /// What [`generate_demos`] wrote.

@@ -2,11 +2,8 @@
 //! small in-memory library fitted from generated demos.
 #![allow(dead_code)]
 
-use lava_bc::fit::fit_family;
-use lava_bc::generator::{generate_family, GeneratedDemo, GeneratorConfig};
-use lava_bc::{
-    Demonstration, FitConfig, ManifestEntry, TrajectoryFamily, TrajectoryLibrary, LIBRARY_VERSION,
-};
+use lava_bc::generator::GeneratorConfig;
+use lava_bc::{fit_generated, FitConfig, TrajectoryLibrary};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -42,36 +39,13 @@ impl Drop for TempDir {
     }
 }
 
-pub fn to_demonstration(g: GeneratedDemo) -> Demonstration {
-    Demonstration {
-        path: g.file.clone(),
-        entry: ManifestEntry {
-            file: g.file,
-            meta: g.meta,
-        },
-        times: g.times,
-        joints: g.joints,
-    }
-}
-
 /// A library fitted in memory on `per_family` generated demos per family.
 pub fn small_library(per_family: usize, seed: u64) -> TrajectoryLibrary {
-    let cfg = FitConfig::default();
-    let mut lib = TrajectoryLibrary {
-        version: LIBRARY_VERSION,
-        samples: cfg.samples,
-        tool: cfg.tool,
-        families: Vec::new(),
-    };
-    for family in TrajectoryFamily::ALL {
-        let demos: Vec<Demonstration> =
-            generate_family(family, seed, per_family, &GeneratorConfig::default())
-                .unwrap()
-                .into_iter()
-                .map(to_demonstration)
-                .collect();
-        lib.families
-            .push(fit_family(family, &demos, &cfg).unwrap().0);
-    }
-    lib
+    fit_generated(
+        seed,
+        per_family,
+        &GeneratorConfig::default(),
+        &FitConfig::default(),
+    )
+    .unwrap()
 }
