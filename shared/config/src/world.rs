@@ -178,7 +178,7 @@ impl Default for FoodRaw {
             depth: 0.04,
             chunks: 4,
             chunk_size: 0.025,
-            particle_radius: 0.005,
+            particle_radius: 0.006,
             break_force: 4.0,
             seed: 1,
             chunk_positions: Vec::new(),

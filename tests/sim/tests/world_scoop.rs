@@ -73,14 +73,18 @@ fn a_scripted_scoop_of_each_food_kind_lifts_some_food() {
         if kind == FoodKind::Cereal {
             continue; // its own test above
         }
-        // Soup is deeper than its tofu chunks (2.5 cm), as served.
-        let depth = if kind == FoodKind::SoupTofu {
+        // Liquids at the paper's middle depth: at 2 cm the 6 mm droplets make under two
+        // layers and a direct scoop lifts about 1 % of them; soup is deeper than its tofu
+        // chunks (2.5 cm), as served.
+        let depth = if matches!(kind, FoodKind::SoupTofu | FoodKind::Water) {
             0.04
         } else {
             0.02
         };
         let mut w = world(kind, depth, 3);
-        let t = if kind.has_chunks() && !kind.has_depth() {
+        // Chunks and jelly take the wide primitive (the paper's wall-guided scoop).
+        let wide = kind == FoodKind::Jelly || (kind.has_chunks() && !kind.has_depth());
+        let t = if wide {
             w.settle(100);
             let c = w.chunks()[0].bodies[0];
             let p = w.bowl().to_bowl(&w.food_centre(&w.food()[c]));

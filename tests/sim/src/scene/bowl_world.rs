@@ -10,10 +10,11 @@ use crate::scene::error::SceneError;
 use crate::scene::food::{self, Chunk, FoodBody};
 use crate::scene::spoon::Spoon;
 use crate::scene::tally::{Bite, LiftTracker, Tally};
+use crate::scene::tolerances;
 use lava_config::WorldConfig;
 use lava_kinematics::Ur5e;
 use nalgebra::{Isometry3, Point3};
-use rapier3d::prelude::{IntegrationParameters, PhysicsWorld, Vector};
+use rapier3d::prelude::{PhysicsWorld, Vector};
 
 /// The bowl world.
 pub struct BowlWorld {
@@ -60,11 +61,8 @@ impl BowlWorld {
     pub fn with_bowl_offset(cfg: &WorldConfig, offset: [f64; 2]) -> Result<BowlWorld, SceneError> {
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::new(0.0, 0.0, -9.81);
-        physics.integration_parameters = IntegrationParameters {
-            dt: cfg.dt as f32,
-            num_solver_iterations: cfg.solver_iterations,
-            ..IntegrationParameters::default()
-        };
+        physics.integration_parameters =
+            tolerances::integration_parameters(cfg.dt, cfg.solver_iterations);
         let bowl = BowlBody::insert(&mut physics, &cfg.bowl, bowl_pose(&cfg.bowl, offset));
         let spawned = food::spawn(&mut physics, &bowl, &cfg.food)?;
         // The spoon starts well above the bowl, tip down.

@@ -292,7 +292,7 @@ pub fn spawn(
             s.particles(food.kind, &pts, r);
         }
         FoodKind::Jelly => {
-            let edge = (food.chunk_size * 0.6).max(0.008);
+            let edge = (food.chunk_size * 0.4).max(0.008);
             let pts = placement::fill(&bowl.cfg, food.depth, edge * 0.75, &[], 0.0, &mut rng);
             for p in pts {
                 let yaw = rng.gen_range(-0.3..0.3);

@@ -50,14 +50,9 @@
 //! * bowl cleared: food in the bowl at most `measure.cleared_fraction` of the initial food;
 //! * time: simulated seconds since the world was built.
 //!
-//! # Performance (open)
-//! rapier 0.36 with its default integration parameters predicts contacts 2 cm ahead (2 % of a
-//! 1 m length unit); with 5 mm grains every grain then pairs with every grain within 2 cm and
-//! a step grows about quadratically with the food: 154 grains 8 ms, 484 grains 70 ms, 755
-//! grains (water at 5.5 cm) 200 ms per 2 ms step in a release build (`cargo bench -p lava-sim
-//! --bench world -- probe`). A 1 cm length unit cut that to 0.8 / 4.3 / 7.2 ms, but also
-//! changed how the spoon pushes chunks (the fruit and tofu scoops stopped lifting), so the
-//! defaults stay until the chunk scripts are retuned for it.
+//! # Performance
+//! rapier's tolerances are set for millimetre food ([`tolerances`]): with its 1 m defaults
+//! every grain paired with every other grain and a step grew with the square of the food.
 
 pub mod bowl;
 pub mod bowl_world;
@@ -69,6 +64,7 @@ pub mod placement;
 pub mod script;
 pub mod spoon;
 pub mod tally;
+pub mod tolerances;
 
 pub use bowl_world::BowlWorld;
 pub use driver::{RealtimeScene, SceneDriver};

@@ -132,9 +132,9 @@ impl TipScript {
         TipScript {
             keys: vec![
                 key(0.0, at(r - chunk - 0.03, 0.03), 0.35),
-                key(0.5, at(r - chunk - 0.01, 0.006), 0.3),
-                key(1.3, at(r + chunk * 0.7, 0.006), 0.2),
-                key(1.8, at(r + chunk * 0.7, 0.012), -0.3),
+                key(0.5, at(r - chunk - 0.01, 0.004), 0.3),
+                key(1.3, at(r + chunk, 0.004), 0.2),
+                key(1.8, at(r + chunk, 0.010), -0.3),
                 key(2.6, at(r + chunk * 0.2, bowl_depth + 0.12), -0.3),
             ],
         }
