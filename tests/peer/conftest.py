@@ -135,7 +135,7 @@ def start_sim(tmp_dir: Path) -> Sim:
     config.write_text("[arm]\nhome_q = [" + ", ".join(repr(v) for v in HOME_Q) + "]\n")
     stderr_path = tmp_dir / f"sim-{host}.stderr"
     stderr_file = open(stderr_path, "w")
-    cmd = [str(binary), "serve", "--bind", host, "--config", str(config)]
+    cmd = [str(binary), "serve", "--bind", host, "--config", str(config), "--no-world"]
     proc = subprocess.Popen(
         cmd,
         stdout=subprocess.PIPE,

@@ -5,6 +5,8 @@
 //! - [`command`]: [`PrimitiveCommand`] (vision -> controller);
 //! - [`status`]: [`ControllerStatus`] (controller -> everyone);
 //! - [`telemetry`]: [`TickTelemetry`], one per control tick;
+//! - [`frame`]: [`CameraFrame`], one wrist-camera image (simulator or camera -> vision);
+//! - [`clock`]: `CLOCK_MONOTONIC` nanoseconds;
 //! - [`validate`]: [`validate_command`] and the typed refusal reasons [`CommandRefusal`];
 //! - [`service`]: the service names;
 //! - [`ports`]: opening publishers and subscribers with one set of service settings.
@@ -15,7 +17,9 @@
 //! representable so that it can be refused, not be undefined behaviour. Timestamps are
 //! `CLOCK_MONOTONIC` nanoseconds (the processes share one machine).
 
+pub mod clock;
 pub mod command;
+pub mod frame;
 pub mod header;
 pub mod ports;
 pub mod service;
@@ -24,6 +28,7 @@ pub mod telemetry;
 pub mod validate;
 
 pub use command::{CommandKind, PrimitiveCommand};
+pub use frame::{CameraFrame, FrameTruth};
 pub use header::Header;
 pub use status::{ControllerState, ControllerStatus, FaultCode};
 pub use telemetry::TickTelemetry;

@@ -91,3 +91,58 @@ pub fn subscriber<T: Debug + ZeroCopySend + 'static>(
         .create()
         .map_err(|e| err("subscriber", name, e))
 }
+
+/// Frames a frame subscriber buffers (vision wants the newest; older ones are dropped).
+pub const FRAME_BUFFER: usize = 2;
+/// Subscribers a frame service admits (vision, a recorder, a test).
+pub const FRAME_SUBSCRIBERS: usize = 4;
+/// Publishers a frame service admits (the camera, or the simulator, plus a restarted one).
+pub const FRAME_PUBLISHERS: usize = 2;
+
+fn frame_service(
+    node: &IpcNode,
+    name: &str,
+) -> Result<
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<
+        ipc::Service,
+        crate::CameraFrame,
+        (),
+    >,
+    PortOpenError,
+> {
+    let service_name = ServiceName::new(name).map_err(|e| err("service name", name, e))?;
+    node.service_builder(&service_name)
+        .publish_subscribe::<crate::CameraFrame>()
+        .subscriber_max_buffer_size(FRAME_BUFFER)
+        .history_size(0)
+        .enable_safe_overflow(true)
+        .max_publishers(FRAME_PUBLISHERS)
+        .max_subscribers(FRAME_SUBSCRIBERS)
+        .open_or_create()
+        .map_err(|e| err("open or create service", name, e))
+}
+
+/// A camera-frame publisher on service `name` (one loan at a time: each frame is written in
+/// place in shared memory and sent).
+pub fn frame_publisher(
+    node: &IpcNode,
+    name: &str,
+) -> Result<IpcPublisher<crate::CameraFrame>, PortOpenError> {
+    frame_service(node, name)?
+        .publisher_builder()
+        .max_loaned_samples(1)
+        .create()
+        .map_err(|e| err("publisher", name, e))
+}
+
+/// A camera-frame subscriber on service `name`.
+pub fn frame_subscriber(
+    node: &IpcNode,
+    name: &str,
+) -> Result<IpcSubscriber<crate::CameraFrame>, PortOpenError> {
+    frame_service(node, name)?
+        .subscriber_builder()
+        .buffer_size(FRAME_BUFFER)
+        .create()
+        .map_err(|e| err("subscriber", name, e))
+}

@@ -7,6 +7,9 @@ pub const CONTROLLER_STATUS: &str = "lava/controller/status";
 /// [`crate::TickTelemetry`] from the controller, one per tick.
 pub const TICK_TELEMETRY: &str = "lava/controller/telemetry";
 
+/// [`crate::CameraFrame`]s from the wrist camera (or the simulator) to vision.
+pub const CAMERA_FRAME: &str = "lava/camera/colour";
+
 /// The service name with a prefix, so that several controllers (tests) can share a machine:
 /// `prefix` empty gives `name` itself.
 pub fn scoped(prefix: &str, name: &str) -> String {

@@ -26,6 +26,21 @@ enum Command {
         /// Address to bind, overriding the configuration (e.g. 127.0.0.2).
         #[arg(long)]
         bind: Option<std::net::Ipv4Addr>,
+        /// Bowl world and camera configuration (TOML); defaults apply without one.
+        #[arg(long)]
+        world: Option<PathBuf>,
+        /// Serve the arm only: no bowl world, no camera.
+        #[arg(long, conflicts_with = "world")]
+        no_world: bool,
+        /// Camera frames per second published over iceoryx2.
+        #[arg(long, default_value_t = 10.0)]
+        camera_hz: f64,
+        /// iceoryx2 service of the camera frames.
+        #[arg(long, default_value = lava_msg::service::CAMERA_FRAME)]
+        camera_service: String,
+        /// Seed of the camera's appearance (colours, light, noise).
+        #[arg(long, default_value_t = 1)]
+        camera_seed: u64,
     },
     /// Render a training dataset from the simulated bowl world.
     Dataset {
@@ -100,7 +115,15 @@ fn main() -> anyhow::Result<()> {
             }
             Ok(())
         }
-        Command::Serve { config, bind } => {
+        Command::Serve {
+            config,
+            bind,
+            world,
+            no_world,
+            camera_hz,
+            camera_service,
+            camera_seed,
+        } => {
             let mut cfg = match &config {
                 Some(path) => lava_config::from_file::<lava_config::SimFile>(path)?,
                 None => lava_config::SimConfig::default(),
@@ -110,6 +133,34 @@ fn main() -> anyhow::Result<()> {
             }
             let server = lava_sim::Server::start(cfg.clone())
                 .with_context(|| format!("cannot bind the simulator's ports on {}", cfg.bind))?;
+            // Kept alive until the process ends.
+            let _scene = if no_world {
+                None
+            } else {
+                let wcfg = world_config(&world)?;
+                let bowl = lava_sim::scene::BowlWorld::new(&wcfg)
+                    .context("cannot build the bowl world")?;
+                let scene = lava_sim::scene::RealtimeScene::spawn(server.world.clone(), bowl)
+                    .context("cannot start the physics thread")?;
+                let feed = lava_sim::camera::feed::CameraFeed::spawn(
+                    server.world.clone(),
+                    scene.world.clone(),
+                    lava_sim::camera::feed::FeedSettings {
+                        camera: wcfg.camera.clone(),
+                        service: camera_service.clone(),
+                        rate_hz: camera_hz,
+                        seed: camera_seed,
+                    },
+                )
+                .context("cannot start the camera")?;
+                tracing::info!(
+                    food = wcfg.food.kind.name(),
+                    camera_hz,
+                    service = %camera_service,
+                    "bowl world and camera running"
+                );
+                Some((scene, feed))
+            };
             println!("lava-sim ready on {} (rtde {})", cfg.bind, server.addrs[0]);
             use std::io::Write;
             std::io::stdout().flush()?;

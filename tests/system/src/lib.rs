@@ -47,8 +47,21 @@ pub struct SimProcess {
 }
 
 impl SimProcess {
-    /// Starts `lava-sim serve --bind host` (with extra arguments) and waits until it is ready.
+    /// Starts `lava-sim serve --bind host --no-world` (the arm only, with extra arguments) and
+    /// waits until it is ready.
     pub fn start(host: Ipv4Addr, extra: &[&str]) -> SimProcess {
+        let mut args = vec!["--no-world"];
+        args.extend_from_slice(extra);
+        SimProcess::spawn(host, &args)
+    }
+
+    /// Starts `lava-sim serve --bind host` with its bowl world and camera (extra arguments:
+    /// `--world FILE`, `--camera-service NAME`, ...) and waits until it is ready.
+    pub fn start_with_world(host: Ipv4Addr, extra: &[&str]) -> SimProcess {
+        SimProcess::spawn(host, extra)
+    }
+
+    fn spawn(host: Ipv4Addr, extra: &[&str]) -> SimProcess {
         let mut child = Command::new(binary("lava-sim"))
             .args(["serve", "--bind", &host.to_string()])
             .args(extra)

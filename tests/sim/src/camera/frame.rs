@@ -101,20 +101,42 @@ mod rand_distr_free {
     }
 }
 
-impl Frame {
-    /// Renders the world from the camera on a flange at `flange` (base frame).
-    pub fn capture(
+/// What a frame needs from the world, copied out quickly (under the world's lock) so that
+/// rasterising (tens of ms) does not hold the physics back.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    camera: Isometry3<f64>,
+    prims: Vec<crate::camera::mesh::Primitive>,
+    kind: FoodKind,
+    chunk_kinds: Vec<FoodKind>,
+    depth_h: f64,
+    time: f64,
+}
+
+impl Snapshot {
+    /// Copies what the camera on a flange at `flange` (base frame) sees of `world`.
+    pub fn take(
         world: &BowlWorld,
         model: &CameraModel,
         flange: &Isometry3<f64>,
         look: &Randomisation,
-    ) -> Frame {
-        let camera = model.pose(flange);
-        let prims = world_primitives(world, look);
+    ) -> Snapshot {
+        Snapshot {
+            camera: model.pose(flange),
+            prims: world_primitives(world, look),
+            kind: world.config().food.kind,
+            chunk_kinds: world.chunks().iter().map(|c| c.kind).collect(),
+            depth_h: world.food_level(),
+            time: world.time(),
+        }
+    }
+
+    /// Rasterises the snapshot under `look`.
+    pub fn render(self, model: &CameraModel, look: &Randomisation) -> Frame {
         let raster = Raster::render(
             model,
-            &camera,
-            &prims,
+            &self.camera,
+            &self.prims,
             look.light_dir,
             look.light,
             look.ambient,
@@ -135,22 +157,33 @@ impl Frame {
                 rgb.push(x.round().clamp(0.0, 255.0) as u8);
             }
         }
-        let instances = instances(world, &raster.ids, w);
-        let kind = world.config().food.kind;
+        let instances = instances(self.kind, &self.chunk_kinds, &raster.ids, w);
         Frame {
             width: w,
             height: h,
             rgb,
             ids: raster.ids,
             truth: GroundTruth {
-                kind,
-                primitive: kind.primitive(),
-                depth_h: world.food_level(),
+                kind: self.kind,
+                primitive: self.kind.primitive(),
+                depth_h: self.depth_h,
                 instances,
-                camera_pose: camera,
-                time: world.time(),
+                camera_pose: self.camera,
+                time: self.time,
             },
         }
+    }
+}
+
+impl Frame {
+    /// Renders the world from the camera on a flange at `flange` (base frame).
+    pub fn capture(
+        world: &BowlWorld,
+        model: &CameraModel,
+        flange: &Isometry3<f64>,
+        look: &Randomisation,
+    ) -> Frame {
+        Snapshot::take(world, model, flange, look).render(model, look)
     }
 
     /// The binary mask of one instance.
@@ -159,8 +192,13 @@ impl Frame {
     }
 }
 
-fn instances(world: &BowlWorld, ids: &[InstanceId], w: usize) -> Vec<Instance> {
-    let n = ID_CHUNK0 as usize + world.chunks().len();
+fn instances(
+    kind: FoodKind,
+    chunk_kinds: &[FoodKind],
+    ids: &[InstanceId],
+    w: usize,
+) -> Vec<Instance> {
+    let n = ID_CHUNK0 as usize + chunk_kinds.len();
     let mut area = vec![0usize; n];
     let mut bbox = vec![[usize::MAX, usize::MAX, 0, 0]; n];
     for (i, &id) in ids.iter().enumerate() {
@@ -176,7 +214,6 @@ fn instances(world: &BowlWorld, ids: &[InstanceId], w: usize) -> Vec<Instance> {
         b[2] = b[2].max(x);
         b[3] = b[3].max(y);
     }
-    let kind = world.config().food.kind;
     (1..n)
         .filter(|&id| area[id] > 0)
         .map(|id| {
@@ -193,7 +230,7 @@ fn instances(world: &BowlWorld, ids: &[InstanceId], w: usize) -> Vec<Instance> {
                 ),
                 c => (
                     InstanceClass::Chunk,
-                    Some(world.chunks()[(c - ID_CHUNK0) as usize].kind),
+                    chunk_kinds.get((c - ID_CHUNK0) as usize).copied(),
                 ),
             };
             let b = bbox[id];

@@ -13,6 +13,7 @@
 //! `4 + i` chunk `i`; the same world, pose and randomisation seed give the same image, bit for
 //! bit (no clock, no unseeded RNG, one thread).
 
+pub mod feed;
 pub mod frame;
 pub mod mesh;
 pub mod model;
