@@ -66,6 +66,11 @@ def metrics(pred: np.ndarray, rows: list[dict]) -> dict:
                bin_accuracy=float(ok.mean()))
     # what a perfect depth_h_m regressor would score on the bin metric (label consistency)
     out["bin_accuracy_of_true_depth"] = float(np.isclose(C.nearest_bin(depth, BINS), fill, atol=1e-6).mean())
+    # the predicted bin against the bin of the labelled depth_h_m (what a regressor can be asked for)
+    out["bin_accuracy_vs_depth_h_bin"] = float(np.isclose(C.nearest_bin(pred, BINS), C.nearest_bin(depth, BINS)).mean())
+    nj = np.array([r["kind"] != "jelly" for r in rows])
+    if nj.any():
+        out["bin_accuracy_without_jelly"] = float(ok[nj].mean())
     kinds = sorted({r["kind"] for r in rows})
     for k in kinds:
         sel = np.array([r["kind"] == k for r in rows])

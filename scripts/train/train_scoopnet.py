@@ -6,7 +6,7 @@ sigmoid = p(deep). BCE loss, Adam, augmentation with rotations, zooms and flips.
 seed-1 dataset, evaluates on the held-out seed-2 dataset, exports vision/models/scoopnet.onnx,
 checks it with onnxruntime and writes vision/models/scoopnet.card.toml.
 
-    .venv-train/bin/python scripts/train/train_scoopnet.py [--n-train 1200 --n-heldout 300 --epochs 4]
+    .venv-train/bin/python scripts/train/train_scoopnet.py [--n-train 1200 --n-heldout 300 --aug-copies 3 --epochs 8]
 """
 
 from __future__ import annotations
@@ -73,7 +73,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n-train", type=int, default=1200)
     ap.add_argument("--n-heldout", type=int, default=300)
-    ap.add_argument("--epochs", type=int, default=4)
+    ap.add_argument("--epochs", type=int, default=8, help="passes over the cached augmented features")
+    ap.add_argument("--aug-copies", type=int, default=3, help="augmented copies of each training image")
     ap.add_argument("--batch", type=int, default=32)
     ap.add_argument("--lr", type=float, default=1e-3)
     ap.add_argument("--trainable-from", type=int, default=14,
@@ -116,31 +117,50 @@ def main() -> None:
     pos_weight = torch.tensor([(1 - pos) / max(pos, 1e-6)])
     loss_fn = nn.BCEWithLogitsLoss(pos_weight=pos_weight)
 
+    held_frozen = None  # frozen-block features of the held-out images, computed once
+
     def evaluate() -> tuple[float, np.ndarray]:
+        nonlocal held_frozen
         net.eval()
-        ps = []
         with torch.no_grad():
-            for i in range(0, len(x_held), 64):
-                ps.append(torch.sigmoid(net.logits(torch.from_numpy(x_held[i:i + 64]))).numpy()[:, 0])
-        p = np.concatenate(ps)
+            if held_frozen is None:
+                held_frozen = torch.cat([net.frozen(torch.from_numpy(x_held[i:i + 64]))
+                                         for i in range(0, len(x_held), 64)])
+            p = torch.sigmoid(net.head(net.tuned(held_frozen))).numpy()[:, 0]
         return float(((p >= 0.5) == (y_held > 0.5)).mean()), p
 
+    # The frozen blocks dominate the cost on CPU: run them once per augmented copy of each training
+    # image (--aug-copies fresh random augmentations), cache their output, then train the tuned
+    # blocks and the head over the cache; each epoch draws one of the copies of every image.
     t0 = time.time()
+    net.eval()
+    cache = []
+    with torch.no_grad():
+        for k in range(args.aug_copies):
+            tk = time.time()
+            feats = []
+            for b in range(0, len(train_rgb), 64):
+                xs = []
+                for img in train_rgb[b:b + 64]:
+                    m = C.random_affine(rng, max_rot_deg=180.0, zoom=(0.85, 1.2), flip=True, shift_frac=0.04)
+                    xs.append(C.preprocess_rgb(C.colour_jitter(rng, C.warp(img, m)), W, H, C.SCALE_U8, mean, std))
+                feats.append(net.frozen(torch.from_numpy(np.stack(xs))))
+            cache.append(torch.cat(feats))
+            C.log(f"augmented copy {k + 1}/{args.aug_copies}: frozen features {tuple(cache[-1].shape)} "
+                  f"({time.time() - tk:.0f} s)")
+    cache = torch.stack(cache)  # [K, N, C, h, w]
+    cache_s = time.time() - t0
     for epoch in range(args.epochs):
         net.train()
         order = rng.permutation(len(train_rows))
+        copy = rng.integers(0, args.aug_copies, len(train_rows))
         tot, correct, seen = 0.0, 0, 0
         te = time.time()
         for b in range(0, len(order), args.batch):
             idx = order[b:b + args.batch]
-            xs = []
-            for i in idx:
-                m = C.random_affine(rng, max_rot_deg=180.0, zoom=(0.85, 1.2), flip=True, shift_frac=0.04)
-                img = C.colour_jitter(rng, C.warp(train_rgb[i], m))
-                xs.append(C.preprocess_rgb(img, W, H, C.SCALE_U8, mean, std))
-            x = torch.from_numpy(np.stack(xs))
+            f = cache[torch.from_numpy(copy[idx]), torch.from_numpy(idx)]
             y = torch.from_numpy(y_train[idx])[:, None]
-            logit = net.logits(x)
+            logit = net.head(net.tuned(f))
             loss = loss_fn(logit, y)
             opt.zero_grad()
             loss.backward()
@@ -205,10 +225,12 @@ def main() -> None:
             command=f"{C.PYTHON_CMD} scripts/train/train_{NAME}.py",
             epochs=args.epochs, time_s=round(train_s, 1), machine=C.machine(),
             onnx_vs_torch_max_abs=float(f"{max_abs:.3g}"),
+            aug_copies=args.aug_copies, frozen_feature_cache_s=round(cache_s, 1),
             batch=args.batch, optimizer=f"Adam, one-cycle lr max {args.lr}", loss="BCE (positive class weighted to balance)",
             frozen=f"MobileNetV2 features[0:{args.trainable_from}] frozen (batch-norm statistics too)",
             augmentation="rotation +-180 deg about the frame centre, zoom 0.85-1.2, horizontal flip, shift +-4 %, "
-                         "brightness/contrast +-8 %; on the 640x480 frame before preprocessing",
+                         "brightness/contrast +-8 %; on the 640x480 frame before preprocessing; aug_copies random "
+                         "augmentations of each image, their frozen-backbone features cached",
             onnx_mb=round(mb, 2)),
         metrics=dict(accuracy=round(acc, 4), accuracy_onnx=round(acc_ort, 4), heldout_n=len(held_rows),
                      misclassified=len(wrong),

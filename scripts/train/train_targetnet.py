@@ -50,6 +50,8 @@ MEAN0 = [0.0, 0.0, 0.0]
 STD1 = [1.0, 1.0, 1.0]
 SCORE_T = 0.5
 MASK_T = 0.5
+MIN_TRAIN_PX = 6  # instances whose 320x320 mask keeps fewer pixels are dropped from the targets
+MIN_EVAL_AREA = 50  # chunk instances counted by the detection rate: COCO area >= 50 px of the 640x480 frame
 
 
 # ---------------------------------------------------------------- model
@@ -145,9 +147,11 @@ def boxes_from_masks(masks: np.ndarray) -> np.ndarray:
 
 
 def make_target(rgb640: np.ndarray, sample: dict, rng: np.random.Generator | None):
-    """(image tensor [3,320,320] 0..1, target dict, gt) with optional augmentation at 640x480."""
+    """(image tensor [3,320,320] 0..1, target dict) with optional augmentation at 640x480; the target
+    also carries the COCO areas (640x480 pixels) of the kept instances under "area640"."""
     masks = [decode_rle(a["seg"]) for a in sample["anns"]]
     labels = [a["label"] for a in sample["anns"]]
+    areas = [float(a["area"]) for a in sample["anns"]]
     img = rgb640
     if rng is not None:
         m = C.random_affine(rng, max_rot_deg=180.0, zoom=(0.9, 1.1), flip=True, shift_frac=0.03)
@@ -158,15 +162,16 @@ def make_target(rgb640: np.ndarray, sample: dict, rng: np.random.Generator | Non
                                 borderMode=cv2.BORDER_CONSTANT, borderValue=0) for k in masks]
     x = C.preprocess_rgb(img, S, S, C.SCALE_U8, MEAN0, STD1)
     m320 = masks_to_320(masks)
-    keep = [i for i in range(len(m320)) if m320[i].sum() >= 4]
+    keep = [i for i in range(len(m320)) if m320[i].sum() >= MIN_TRAIN_PX]
     m320 = m320[keep]
     labels = np.asarray([labels[i] for i in keep], np.int64)
+    areas = np.asarray([areas[i] for i in keep], np.float32)
     boxes = boxes_from_masks(m320)
     if len(boxes):
         ok = (boxes[:, 2] - boxes[:, 0] >= 1) & (boxes[:, 3] - boxes[:, 1] >= 1)
-        m320, labels, boxes = m320[ok], labels[ok], boxes[ok]
+        m320, labels, boxes, areas = m320[ok], labels[ok], boxes[ok], areas[ok]
     target = dict(boxes=torch.from_numpy(boxes.reshape(-1, 4)), labels=torch.from_numpy(labels),
-                  masks=torch.from_numpy(m320.astype(np.uint8)))
+                  masks=torch.from_numpy(m320.astype(np.uint8)), area640=areas)
     return torch.from_numpy(x), target
 
 
@@ -192,7 +197,7 @@ def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def evaluate(preds: list[tuple], gts: list[dict]) -> dict:
     """preds: per image (boxes, labels, scores, masks [n,1,S,S] probabilities); gts: per image
     dict(labels, masks bool [n,S,S], n_jelly). IoU at 320x320 (the network's input resolution)."""
-    n_chunks = det = det_same_class = 0
+    n_chunks = det = det_same_class = n_all = det_all = n_small = 0
     matched_ious, bowl_ious, fp_chunks, chunk_preds = [], [], 0, 0
     per_class = collections.Counter()
     per_class_det = collections.Counter()
@@ -205,10 +210,16 @@ def evaluate(preds: list[tuple], gts: list[dict]) -> dict:
         gl, gm = gt["labels"], gt["masks"]
         gchunk = np.isin(gl, CHUNK)
         iou = mask_iou(gm[gchunk], pcm)
-        for j, lab in enumerate(gl[gchunk]):
+        n_all += int(gchunk.sum()) + gt["n_tiny_dropped"]
+        for j, (lab, area) in enumerate(zip(gl[gchunk], gt["area640"][gchunk])):
+            hit = bool(iou.shape[1] and iou[j].max() >= 0.5)
+            det_all += hit
+            if area < MIN_EVAL_AREA:
+                n_small += 1
+                continue
             n_chunks += 1
             per_class[int(lab)] += 1
-            if iou.shape[1] and iou[j].max() >= 0.5:
+            if hit:
                 det += 1
                 per_class_det[int(lab)] += 1
                 matched_ious.append(float(iou[j].max()))
@@ -239,6 +250,9 @@ def evaluate(preds: list[tuple], gts: list[dict]) -> dict:
         bowl_mask_iou_min=float(np.min(bowl_ious)) if bowl_ious else 0.0,
         chunk_precision=(chunk_preds - fp_chunks) / max(chunk_preds, 1),
         gt_chunks=n_chunks,
+        gt_chunks_below_min_area=n_small,
+        chunk_detection_rate_all_instances=det_all / max(n_all, 1),
+        gt_chunks_all=n_all,
         tofu_detection_rate=per_class_det[2] / max(per_class[2], 1),
         fruit_detection_rate=per_class_det[3] / max(per_class[3], 1),
         jelly_images=jelly_imgs, chunk_predictions_on_jelly_images=jelly_fp,
@@ -290,7 +304,9 @@ def main() -> None:
         x, t = make_target(C.load_rgb(s["path"]), s, None)
         assert np.array_equal(x.numpy(), C.preprocess_path(s["path"], S, S, C.SCALE_U8, MEAN0, STD1)[0])
         held_x.append(x)
-        held_gt.append(dict(labels=t["labels"].numpy(), masks=t["masks"].numpy().astype(bool), n_jelly=s["n_jelly"]))
+        held_gt.append(dict(labels=t["labels"].numpy(), masks=t["masks"].numpy().astype(bool), n_jelly=s["n_jelly"],
+                            area640=t["area640"], n_tiny_dropped=sum(
+                                1 for a in s["anns"] if a["label"] in CHUNK) - int(np.isin(t["labels"].numpy(), CHUNK).sum())))
 
     model = build_model(args.trainable_from)
     params = [p for p in model.parameters() if p.requires_grad]
@@ -326,6 +342,7 @@ def main() -> None:
             imgs, tgts = [], []
             for i in order[b:b + args.batch]:
                 x, t = make_target(train_rgb[i], train[i], rng)
+                t.pop("area640")
                 imgs.append(x)
                 tgts.append(t)
             for g in opt.param_groups:
@@ -448,6 +465,9 @@ def main() -> None:
             onnx_mb=round(mb, 2), onnx_seconds_per_image=round(ort_s, 3)),
         metrics=dict(iou_resolution="320x320 (the network input; ground-truth masks area-resized from 640x480, "
                                     "threshold 0.5)",
+                     chunk_detection_counts=f"ground-truth tofu/fruit instances with COCO area >= {MIN_EVAL_AREA} px "
+                                            "(640x480 frame); chunk_detection_rate_all_instances counts every one, "
+                                            "including slivers of chunks hidden among soup particles",
                      heldout_images=len(held),
                      **{k: r4(v) for k, v in m.items()},
                      chunk_detection_rate_onnx=r4(m_ort["chunk_detection_rate"]),

@@ -1,7 +1,100 @@
-//! `lava-vision`: the vision coprocessor. Its networks (ScoopNet, TargetNet, DepthNet) and the
-//! iceoryx2 publisher arrive with later issues; until then the binary says so and exits 2.
+//! `lava-vision`: the vision coprocessor.
+//!
+//! * `lava-vision eval --dataset DIR [--dataset DIR ...] [--models DIR] [--threads N] [--json FILE]`:
+//!   loads the three models through ONNX Runtime and reports each network's accuracy on
+//!   datasets `lava-sim dataset` wrote (the dataset's files say which network it is for).
+//! * `lava-vision check [--models DIR]`: loads, checks and warms up the three models and
+//!   prints their cards' inputs.
+//!
+//! ONNX Runtime comes from `ORT_DYLIB_PATH` (set by `.cargo/config.toml` for cargo; scripts
+//! export it) or `--ort-lib FILE`.
 
-fn main() {
-    eprintln!("lava-vision: the vision pipeline is not built yet (see the networks issue)");
-    std::process::exit(2);
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+use lava_vision::eval::evaluate;
+use lava_vision::nets::Networks;
+use lava_vision::runtime::Runtime;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "lava-vision", about = "LAVA's vision coprocessor")]
+struct Cli {
+    /// The ONNX Runtime library (default: $ORT_DYLIB_PATH).
+    #[arg(long, global = true)]
+    ort_lib: Option<PathBuf>,
+    /// The models directory (cards and ONNX files).
+    #[arg(long, global = true)]
+    models: Option<PathBuf>,
+    /// ONNX Runtime intra-op threads per model.
+    #[arg(long, global = true, default_value_t = 1)]
+    threads: usize,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Accuracy of each network on simulator datasets.
+    Eval {
+        /// A dataset directory (repeat for several).
+        #[arg(long, required = true)]
+        dataset: Vec<PathBuf>,
+        /// Also write the figures as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+    /// Load, check and warm up the models.
+    Check,
+}
+
+fn main() -> anyhow::Result<()> {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let rt = Runtime::init(cli.ort_lib.as_deref())?;
+    let dir = cli.models.unwrap_or_else(lava_vision::default_models_dir);
+    let mut nets = Networks::load(&rt, &dir, cli.threads)
+        .with_context(|| format!("cannot load the models in {}", dir.display()))?;
+    tracing::info!(library = %rt.library().display(), models = %dir.display(), "models loaded");
+    match cli.command {
+        Command::Check => {
+            for card in [
+                &nets.scoopnet.model.card,
+                &nets.targetnet.model.card,
+                &nets.depthnet.model.card,
+            ] {
+                println!(
+                    "{}: {} input {:?} {}x{}, outputs {:?}",
+                    card.name.as_str(),
+                    card.onnx.display(),
+                    card.input.name,
+                    card.input.width,
+                    card.input.height,
+                    card.outputs
+                        .iter()
+                        .map(|o| o.name.as_str())
+                        .collect::<Vec<_>>()
+                );
+            }
+        }
+        Command::Eval { dataset, json } => {
+            let mut reports = Vec::new();
+            for d in &dataset {
+                let r = evaluate(&mut nets, d, true)
+                    .with_context(|| format!("evaluating {}", d.display()))?;
+                println!("{} ({})", r.summary(), d.display());
+                reports.push(r);
+            }
+            if let Some(path) = json {
+                std::fs::write(&path, serde_json::to_string_pretty(&reports)?)
+                    .with_context(|| format!("writing {}", path.display()))?;
+            }
+        }
+    }
+    Ok(())
 }
