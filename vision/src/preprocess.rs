@@ -69,11 +69,7 @@ impl Image {
         rgb: Vec<u8>,
     ) -> Result<Image, FrameError> {
         if width != FRAME_WIDTH || height != FRAME_HEIGHT || rgb.len() != FRAME_BYTES {
-            let channels = if width * height > 0 {
-                rgb.len() / (width * height)
-            } else {
-                0
-            };
+            let channels = rgb.len().checked_div(width * height).unwrap_or(0);
             return Err(FrameError::Size {
                 what: what.to_owned(),
                 width,
