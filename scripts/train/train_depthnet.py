@@ -7,7 +7,7 @@ linear. Regresses depth_h_m (trained on a standardised target; the exported ONNX
 Trains on the seed-1 dataset, evaluates on the held-out seed-2 dataset, exports
 vision/models/depthnet.onnx, checks it with onnxruntime and writes vision/models/depthnet.card.toml.
 
-    .venv-train/bin/python scripts/train/train_depthnet.py [--n-train 1200 --n-heldout 300 --epochs 20]
+    .venv-train/bin/python scripts/train/train_depthnet.py [--n-train 1200 --n-heldout 300 --epochs 15]
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import common as C  # noqa: E402
 
 NAME = "depthnet"
-W, H = 160, 120
+W, H = 128, 96
 BINS = [0.02, 0.04, 0.055]
 T_MEAN, T_STD = 0.0375, 0.015  # target standardisation (metres)
 MEAN = [0.5, 0.5, 0.5]
@@ -83,7 +83,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n-train", type=int, default=1200)
     ap.add_argument("--n-heldout", type=int, default=300)
-    ap.add_argument("--epochs", type=int, default=20)
+    ap.add_argument("--epochs", type=int, default=15)
     ap.add_argument("--batch", type=int, default=32)
     ap.add_argument("--lr", type=float, default=2e-3)
     ap.add_argument("--threads", type=int, default=2)

@@ -233,7 +233,11 @@ def main() -> None:
                          "augmentations of each image, their frozen-backbone features cached",
             onnx_mb=round(mb, 2)),
         metrics=dict(accuracy=round(acc, 4), accuracy_onnx=round(acc_ort, 4), heldout_n=len(held_rows),
-                     misclassified=len(wrong),
+                     misclassified=len(wrong), target_accuracy=0.99, target_met=bool(acc >= 0.99),
+                     misclassified_files=[f for f, *_ in wrong],
+                     note="primitive is a function of kind (soup_tofu/tofu/fruit/jelly wide; water/yogurt/cereal "
+                          "deep); errors seen here are soup_tofu vs water frames in which the tofu is hidden under "
+                          "the soup particles or behind the occluder, or the occluder covers the whole bowl",
                      **{f"accuracy_{k}": round(v, 4) for k, v in per_kind_acc.items()}),
     )
 

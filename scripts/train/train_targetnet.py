@@ -281,6 +281,10 @@ def main() -> None:
                     help="MobileNetV2 feature blocks from this index on are trained; earlier ones frozen")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--budget-min", type=float, default=None,
+                    help="cap the training wall time: after 40 iterations the iteration count is cut to fit")
+    ap.add_argument("--load", type=Path, default=None,
+                    help="skip training: load this state dict (the script saves out/checkpoints/targetnet.pt)")
     ap.add_argument("--out", type=Path, default=C.MODELS)
     args = ap.parse_args()
 
@@ -331,6 +335,11 @@ def main() -> None:
     C.log(f"training {total} iterations of batch {args.batch} ({args.epochs} epochs)")
     t0 = time.time()
     it = 0
+    if args.load is not None:
+        model.load_state_dict(torch.load(args.load, map_location="cpu"))
+        meta = json.loads(Path(str(args.load) + ".json").read_text())
+        C.log(f"loaded {args.load} ({meta}); training skipped")
+        total = 0
     run = collections.defaultdict(float)
     nrun = 0
     while it < total:
@@ -363,6 +372,12 @@ def main() -> None:
             run["total"] += float(loss)
             nrun += 1
             it += 1
+            if it == 40 and args.budget_min is not None:
+                fit = int(args.budget_min * 60 / ((time.time() - t0) / it))
+                if fit < total:
+                    C.log(f"--budget-min {args.budget_min}: {total} -> {fit} iterations "
+                          f"({fit / iters_per_epoch:.2f} epochs)")
+                    total = max(fit, args.warmup + 50)
             if it % 50 == 0 or it == total:
                 el = time.time() - t0
                 C.log(f"it {it}/{total} lr {lr_at(it - 1):.4f} " + " ".join(f"{k.replace('loss_', '')} {v / nrun:.3f}"
@@ -371,6 +386,15 @@ def main() -> None:
                 nrun = 0
     train_s = time.time() - t0
     C.log(f"training {train_s:.0f} s")
+    if args.load is None:
+        ck = C.ROOT / "out" / "checkpoints" / f"{NAME}.pt"
+        ck.parent.mkdir(parents=True, exist_ok=True)
+        torch.save(model.state_dict(), ck)
+        Path(str(ck) + ".json").write_text(json.dumps(dict(iterations=total, train_s=train_s)))
+        C.log(f"saved {ck}")
+    else:
+        total, train_s = meta["iterations"], meta["train_s"]
+    epochs_done = total / iters_per_epoch
 
     t1 = time.time()
     preds = predict_all()
@@ -447,7 +471,7 @@ def main() -> None:
             dataset=C.dataset_command(NAME, args.n_train, C.TRAIN_SEED),
             heldout=C.dataset_command(NAME, args.n_heldout, C.HELDOUT_SEED),
             command=f"{C.PYTHON_CMD} scripts/train/train_{NAME}.py",
-            epochs=float(args.epochs) if args.epochs != int(args.epochs) else int(args.epochs),
+            epochs=round(epochs_done, 2) if epochs_done != int(epochs_done) else int(epochs_done),
             time_s=round(train_s, 1), machine=C.machine(),
             onnx_vs_torch_max_abs=float(f"{max(d_box, d_score):.3g}"),
             onnx_vs_torch_boxes_max_abs_px=float(f"{d_box:.3g}"),
