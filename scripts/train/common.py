@@ -245,6 +245,7 @@ def ort_session(path: Path):
     so = ort.SessionOptions()
     so.intra_op_num_threads = 2
     so.inter_op_num_threads = 1
+    so.log_severity_level = 3  # the Mask R-CNN paste loop warns about its own dynamic shapes
     return ort.InferenceSession(str(path), so, providers=["CPUExecutionProvider"])
 
 

@@ -12,7 +12,7 @@
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use lava_vision::eval::evaluate;
-use lava_vision::nets::Networks;
+use lava_vision::nets::{LazyNetworks, Networks};
 use lava_vision::runtime::Runtime;
 use std::path::PathBuf;
 
@@ -58,11 +58,11 @@ fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     let rt = Runtime::init(cli.ort_lib.as_deref())?;
     let dir = cli.models.unwrap_or_else(lava_vision::default_models_dir);
-    let mut nets = Networks::load(&rt, &dir, cli.threads)
-        .with_context(|| format!("cannot load the models in {}", dir.display()))?;
-    tracing::info!(library = %rt.library().display(), models = %dir.display(), "models loaded");
+    tracing::info!(library = %rt.library().display(), models = %dir.display(), "ONNX Runtime loaded");
     match cli.command {
         Command::Check => {
+            let nets = Networks::load(&rt, &dir, cli.threads)
+                .with_context(|| format!("cannot load the models in {}", dir.display()))?;
             for card in [
                 &nets.scoopnet.model.card,
                 &nets.targetnet.model.card,
@@ -83,6 +83,7 @@ fn main() -> anyhow::Result<()> {
             }
         }
         Command::Eval { dataset, json } => {
+            let mut nets = LazyNetworks::new(&rt, &dir, cli.threads);
             let mut reports = Vec::new();
             for d in &dataset {
                 let r = evaluate(&mut nets, d, true)

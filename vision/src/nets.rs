@@ -365,3 +365,65 @@ impl Networks {
         })
     }
 }
+
+/// The networks of a model directory, each loaded (checked, warmed up) on first use.
+#[derive(Debug)]
+pub struct LazyNetworks<'r> {
+    rt: &'r Runtime,
+    dir: PathBuf,
+    threads: usize,
+    scoopnet: Option<ScoopNet>,
+    targetnet: Option<TargetNet>,
+    depthnet: Option<DepthNet>,
+}
+
+impl<'r> LazyNetworks<'r> {
+    /// Nothing loaded yet.
+    pub fn new(rt: &'r Runtime, dir: &Path, threads: usize) -> LazyNetworks<'r> {
+        LazyNetworks {
+            rt,
+            dir: dir.to_owned(),
+            threads,
+            scoopnet: None,
+            targetnet: None,
+            depthnet: None,
+        }
+    }
+
+    /// ScoopNet.
+    pub fn scoopnet(&mut self) -> Result<&mut ScoopNet, ModelLoadError> {
+        if self.scoopnet.is_none() {
+            self.scoopnet = Some(ScoopNet::load(self.rt, &self.dir, self.threads)?);
+        }
+        self.scoopnet
+            .as_mut()
+            .ok_or_else(|| unreachable_load(&self.dir))
+    }
+
+    /// TargetNet.
+    pub fn targetnet(&mut self) -> Result<&mut TargetNet, ModelLoadError> {
+        if self.targetnet.is_none() {
+            self.targetnet = Some(TargetNet::load(self.rt, &self.dir, self.threads)?);
+        }
+        self.targetnet
+            .as_mut()
+            .ok_or_else(|| unreachable_load(&self.dir))
+    }
+
+    /// DepthNet.
+    pub fn depthnet(&mut self) -> Result<&mut DepthNet, ModelLoadError> {
+        if self.depthnet.is_none() {
+            self.depthnet = Some(DepthNet::load(self.rt, &self.dir, self.threads)?);
+        }
+        self.depthnet
+            .as_mut()
+            .ok_or_else(|| unreachable_load(&self.dir))
+    }
+}
+
+fn unreachable_load(dir: &Path) -> ModelLoadError {
+    ModelLoadError::Session {
+        path: dir.to_owned(),
+        message: "model vanished after loading".to_owned(),
+    }
+}

@@ -17,13 +17,38 @@ use thiserror::Error;
 
 /// The environment variable naming the ONNX Runtime library.
 pub const ORT_DYLIB_ENV: &str = "ORT_DYLIB_PATH";
+/// Where scripts/setup installs the library, relative to the workspace.
+pub const VENDORED: &str = "vendor-runtime/onnxruntime/libonnxruntime.so";
+
+/// The library to load when none is given: `ORT_DYLIB_PATH`, else the vendored library of
+/// the workspace this executable was built in (`target/<profile>/` two levels up), else of
+/// the current directory.
+fn find_library() -> Result<PathBuf, RuntimeInitError> {
+    if let Some(p) = std::env::var_os(ORT_DYLIB_ENV) {
+        return Ok(PathBuf::from(p));
+    }
+    let mut tried = Vec::new();
+    if let Ok(exe) = std::env::current_exe() {
+        for up in exe.ancestors().skip(1).take(4) {
+            tried.push(up.join(VENDORED));
+        }
+    }
+    tried.push(PathBuf::from(VENDORED));
+    match tried.iter().find(|p| p.is_file()) {
+        Some(p) => Ok(p.clone()),
+        None => Err(RuntimeInitError::NotConfigured { tried }),
+    }
+}
 
 /// ONNX Runtime could not be loaded.
 #[derive(Debug, Error)]
 pub enum RuntimeInitError {
-    /// No library path given and `ORT_DYLIB_PATH` unset.
-    #[error("ONNX Runtime library not configured: set {ORT_DYLIB_ENV} (scripts/setup installs vendor-runtime/onnxruntime/libonnxruntime.so)")]
-    NotConfigured,
+    /// No library path given, `ORT_DYLIB_PATH` unset, and none where scripts/setup puts it.
+    #[error("ONNX Runtime library not found: set {ORT_DYLIB_ENV} or run scripts/setup (it installs {VENDORED}); looked in {tried:?}")]
+    NotConfigured {
+        /// The places looked at.
+        tried: Vec<PathBuf>,
+    },
     /// The file does not exist.
     #[error("ONNX Runtime library {0} does not exist (run scripts/setup)")]
     Missing(PathBuf),
@@ -101,14 +126,12 @@ pub struct Runtime {
 }
 
 impl Runtime {
-    /// Loads ONNX Runtime from `library`, or from `ORT_DYLIB_PATH` when `None`.
-    /// Call once per process.
+    /// Loads ONNX Runtime from `library`, or when `None` from `ORT_DYLIB_PATH` or the
+    /// vendored library scripts/setup installs. Call once per process.
     pub fn init(library: Option<&Path>) -> Result<Runtime, RuntimeInitError> {
         let path = match library {
             Some(p) => p.to_owned(),
-            None => std::env::var_os(ORT_DYLIB_ENV)
-                .map(PathBuf::from)
-                .ok_or(RuntimeInitError::NotConfigured)?,
+            None => find_library()?,
         };
         if !path.is_file() {
             return Err(RuntimeInitError::Missing(path));

@@ -145,7 +145,7 @@ fn read_csv(dir: &Path, path: &Path) -> Result<Dataset, DatasetError> {
         let line = i + 2;
         let rec = rec.map_err(|e| row_err(line, e.to_string()))?;
         let field = |c: usize| rec.get(c).unwrap_or("");
-        let image = dir.join("images").join(field(file));
+        let image = dir.join(field(file));
         let kind = field(kind).to_owned();
         if let Some(p) = primitive {
             let deep = match field(p) {
@@ -224,7 +224,7 @@ fn read_coco(dir: &Path, path: &Path) -> Result<Dataset, DatasetError> {
     for img in &doc.images {
         index.insert(img.id, (samples.len(), img.width, img.height));
         samples.push(InstanceSample {
-            image: dir.join("images").join(&img.file_name),
+            image: dir.join(&img.file_name),
             instances: Vec::new(),
         });
     }

@@ -8,8 +8,9 @@
 pub mod dataset;
 pub mod metrics;
 
-use crate::nets::{InferError, Networks};
+use crate::nets::{InferError, LazyNetworks};
 use crate::preprocess::{FrameError, Image};
+use crate::runtime::ModelLoadError;
 use dataset::{Dataset, DatasetError};
 use metrics::{is_chunk, mask_iou, Counts, Mean};
 use serde::Serialize;
@@ -22,6 +23,9 @@ pub enum EvalError {
     /// The dataset is unreadable.
     #[error(transparent)]
     Dataset(#[from] DatasetError),
+    /// The network the dataset needs cannot be loaded.
+    #[error(transparent)]
+    Model(#[from] ModelLoadError),
     /// An image is unreadable.
     #[error(transparent)]
     Frame(#[from] FrameError),
@@ -112,7 +116,11 @@ fn infer(image: &Path) -> impl Fn(InferError) -> EvalError + '_ {
 }
 
 /// Evaluates the network the dataset in `dir` is for; `progress` shows a bar.
-pub fn evaluate(nets: &mut Networks, dir: &Path, progress: bool) -> Result<EvalReport, EvalError> {
+pub fn evaluate(
+    nets: &mut LazyNetworks<'_>,
+    dir: &Path,
+    progress: bool,
+) -> Result<EvalReport, EvalError> {
     let data = Dataset::read(dir)?;
     let bar = if progress {
         indicatif::ProgressBar::new(data.len() as u64)
@@ -123,9 +131,10 @@ pub fn evaluate(nets: &mut Networks, dir: &Path, progress: bool) -> Result<EvalR
         Dataset::ScoopNet(samples) => {
             let mut all = Counts::default();
             let mut kinds: Vec<(String, Counts)> = Vec::new();
+            let net = nets.scoopnet()?;
             for s in &samples {
                 let img = Image::read(&s.image)?;
-                let d = nets.scoopnet.decide(&img).map_err(infer(&s.image))?;
+                let d = net.decide(&img).map_err(infer(&s.image))?;
                 let hit = d.deep == s.deep;
                 all.add(hit);
                 match kinds.iter_mut().find(|(k, _)| *k == s.kind) {
@@ -150,9 +159,10 @@ pub fn evaluate(nets: &mut Networks, dir: &Path, progress: bool) -> Result<EvalR
         Dataset::DepthNet(samples) => {
             let mut bins = Counts::default();
             let mut mae = Mean::default();
+            let net = nets.depthnet()?;
             for s in &samples {
                 let img = Image::read(&s.image)?;
-                let e = nets.depthnet.estimate(&img).map_err(infer(&s.image))?;
+                let e = net.estimate(&img).map_err(infer(&s.image))?;
                 bins.add((e.bin_m - s.fill_m).abs() < 1e-6);
                 mae.add((e.h_m as f64 - s.h_m).abs());
                 bar.inc(1);
@@ -167,9 +177,10 @@ pub fn evaluate(nets: &mut Networks, dir: &Path, progress: bool) -> Result<EvalR
             let mut found = Counts::default();
             let mut iou = Mean::default();
             let mut bowl = Mean::default();
+            let net = nets.targetnet()?;
             for s in &samples {
                 let img = Image::read(&s.image)?;
-                let dets = nets.targetnet.detect(&img).map_err(infer(&s.image))?;
+                let dets = net.detect(&img).map_err(infer(&s.image))?;
                 for t in &s.instances {
                     if t.class == "bowl" {
                         let best = dets

@@ -10,6 +10,9 @@ use crate::camera::{InstanceId, ID_BOWL, ID_CHUNK0, ID_FOOD, ID_NONE, ID_SPOON};
 use crate::scene::{BowlWorld, FoodShape};
 use nalgebra::{Isometry3, Point3};
 
+/// Opacity of soup broth.
+pub const BROTH_ALPHA: f32 = 0.45;
+
 /// Sectors of the rendered bowl.
 pub const SEGMENTS: usize = 48;
 
@@ -22,6 +25,20 @@ pub enum Primitive {
         v: [[f32; 3]; 3],
         /// Colour, linear 0..1.
         colour: [f32; 3],
+        /// Instance id.
+        id: InstanceId,
+    },
+    /// A sphere of translucent liquid (soup broth): drawn over what lies behind it with
+    /// opacity `alpha`; a chunk seen through it keeps its instance id.
+    Liquid {
+        /// Centre.
+        c: [f32; 3],
+        /// Radius.
+        r: f32,
+        /// Colour.
+        colour: [f32; 3],
+        /// Opacity, 0..1.
+        alpha: f32,
         /// Instance id.
         id: InstanceId,
     },
@@ -138,7 +155,8 @@ pub fn world_primitives(world: &BowlWorld, look: &Randomisation) -> Vec<Primitiv
     for (c, h) in &spoon.boxes {
         cuboid(&mut out, &spoon.pose, *c, *h, look.spoon, ID_SPOON);
     }
-    // Food.
+    // Food. Soup broth is translucent: its tofu shows through.
+    let soup = world.config().food.kind == lava_config::FoodKind::SoupTofu;
     for body in world.food() {
         let colour = look.food(body.kind);
         let id = body
@@ -146,6 +164,13 @@ pub fn world_primitives(world: &BowlWorld, look: &Randomisation) -> Vec<Primitiv
             .map_or(ID_FOOD, |c| ID_CHUNK0.saturating_add(c as InstanceId));
         let pose = world.food_pose(body);
         match &body.shape {
+            FoodShape::Ball { radius } if soup => out.push(Primitive::Liquid {
+                c: p32(&Point3::from(pose.translation.vector)),
+                r: *radius as f32,
+                colour,
+                alpha: BROTH_ALPHA,
+                id,
+            }),
             FoodShape::Ball { radius } => out.push(Primitive::Sphere {
                 c: p32(&Point3::from(pose.translation.vector)),
                 r: *radius as f32,

@@ -3,7 +3,8 @@
 //! Owns [`Raster`]. Invariants: a pixel keeps the nearest surface (smallest camera z) drawn
 //! over it, with that surface's instance id; triangles with a vertex nearer than `NEAR` are
 //! skipped (near-plane culling, not clipping); shading is Lambertian, two-sided, from one
-//! directional light plus an ambient term; spheres are drawn as exact ray-sphere impostors.
+//! directional light plus an ambient term; spheres are drawn as exact ray-sphere impostors;
+//! liquid spheres are drawn into their own layer and blended over the rest where in front.
 
 use crate::camera::mesh::Primitive;
 use crate::camera::model::CameraModel;
@@ -73,20 +74,52 @@ impl Raster {
             intensity,
             ambient,
         };
-        let mut out = Raster {
+        let blank = || Raster {
             width: w,
             height: h,
             colour: vec![[0.05, 0.05, 0.06]; w * h],
             depth: vec![f32::INFINITY; w * h],
             ids: vec![0; w * h],
         };
+        let mut out = blank();
+        let mut liquid: Option<(Raster, f32)> = None;
         for p in prims {
             match p {
                 Primitive::Tri { v, colour, id } => out.triangle(&view, v, *colour, *id),
                 Primitive::Sphere { c, r, colour, id } => out.sphere(&view, *c, *r, *colour, *id),
+                Primitive::Liquid {
+                    c,
+                    r,
+                    colour,
+                    alpha,
+                    id,
+                } => {
+                    let (layer, a) = liquid.get_or_insert_with(|| (blank(), *alpha));
+                    *a = *alpha;
+                    layer.sphere(&view, *c, *r, *colour, *id);
+                }
             }
         }
+        if let Some((layer, alpha)) = liquid {
+            out.composite(&layer, alpha);
+        }
         out
+    }
+
+    /// Blends a translucent layer over the opaque buffers where it lies in front; a chunk
+    /// seen through it keeps its id.
+    fn composite(&mut self, layer: &Raster, alpha: f32) {
+        for i in 0..self.depth.len() {
+            if layer.depth[i] >= self.depth[i] {
+                continue;
+            }
+            let (front, back) = (layer.colour[i], self.colour[i]);
+            self.colour[i] = [0, 1, 2].map(|c| alpha * front[c] + (1.0 - alpha) * back[c]);
+            self.depth[i] = layer.depth[i];
+            if self.ids[i] < crate::camera::ID_CHUNK0 {
+                self.ids[i] = layer.ids[i];
+            }
+        }
     }
 
     fn triangle(&mut self, view: &View, v: &[[f32; 3]; 3], colour: [f32; 3], id: InstanceId) {
