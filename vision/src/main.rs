@@ -3,6 +3,7 @@
 //! * `lava-vision eval --dataset DIR [--dataset DIR ...] [--models DIR] [--threads N] [--json FILE]`:
 //!   loads the three models through ONNX Runtime and reports each network's accuracy on
 //!   datasets `lava-sim dataset` wrote (the dataset's files say which network it is for).
+//!   `--record` writes the figures into the cards' `[metrics.eval]` tables.
 //! * `lava-vision check [--models DIR]`: loads, checks and warms up the three models and
 //!   prints their cards' inputs.
 //!
@@ -42,6 +43,9 @@ enum Command {
         /// Also write the figures as JSON here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Record the figures in each evaluated network's model card (`[metrics.eval]`).
+        #[arg(long)]
+        record: bool,
     },
     /// Load, check and warm up the models.
     Check,
@@ -82,13 +86,21 @@ fn main() -> anyhow::Result<()> {
                 );
             }
         }
-        Command::Eval { dataset, json } => {
+        Command::Eval {
+            dataset,
+            json,
+            record,
+        } => {
+            let command = std::env::args().collect::<Vec<_>>().join(" ");
             let mut nets = LazyNetworks::new(&rt, &dir, cli.threads);
             let mut reports = Vec::new();
             for d in &dataset {
                 let r = evaluate(&mut nets, d, true)
                     .with_context(|| format!("evaluating {}", d.display()))?;
                 println!("{} ({})", r.summary(), d.display());
+                if record {
+                    lava_vision::eval::record::record(&dir, &r, d, &command)?;
+                }
                 reports.push(r);
             }
             if let Some(path) = json {

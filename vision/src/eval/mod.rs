@@ -7,6 +7,7 @@
 
 pub mod dataset;
 pub mod metrics;
+pub mod record;
 
 use crate::nets::{InferError, LazyNetworks};
 use crate::preprocess::{FrameError, Image};
