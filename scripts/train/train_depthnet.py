@@ -29,6 +29,10 @@ NAME = "depthnet"
 W, H = 128, 96
 BINS = [0.02, 0.04, 0.055]
 T_MEAN, T_STD = 0.0375, 0.015  # target standardisation (metres)
+LABEL_NOTE = ("the labels cap the bin metric: for jelly, depth_h_m is far below the fill (0.0099 / 0.0292 / 0.0385 m "
+              "at fill 0.020 / 0.040 / 0.055), so the nearest bin of the true depth_h_m misses fill_depth_m for 2/3 "
+              "of jelly frames (bin_accuracy_of_true_depth); for the other foods depth_h_m sits 4-5.5 mm below the "
+              "0.040 and 0.055 fills (about 0.036 and 0.050), leaving 2-6 mm to the bin boundaries 0.030 and 0.0475")
 MEAN = [0.5, 0.5, 0.5]
 STD = [0.25, 0.25, 0.25]
 
@@ -208,6 +212,7 @@ def main() -> None:
                          "brightness/contrast +-8 %; on the 640x480 frame before preprocessing",
             onnx_mb=round(mb, 2)),
         metrics=dict(heldout_n=len(held_rows), **{k: round(v, 5) for k, v in m.items()},
+                     target_bin_accuracy=0.95, target_met=bool(m["bin_accuracy"] >= 0.95), note=LABEL_NOTE,
                      bin_accuracy_onnx=round(m_ort["bin_accuracy"], 5), mae_m_onnx=round(m_ort["mae_m"], 5)),
     )
 

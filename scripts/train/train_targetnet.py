@@ -282,7 +282,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--budget-min", type=float, default=None,
-                    help="cap the training wall time: after 40 iterations the iteration count is cut to fit")
+                    help="cap the training wall time: after 60 iterations the iteration count is cut to fit")
     ap.add_argument("--load", type=Path, default=None,
                     help="skip training: load this state dict (the script saves out/checkpoints/targetnet.pt)")
     ap.add_argument("--out", type=Path, default=C.MODELS)
@@ -341,6 +341,9 @@ def main() -> None:
         C.log(f"loaded {args.load} ({meta}); training skipped")
         total = 0
     run = collections.defaultdict(float)
+    probe = collections.defaultdict(list)
+    last_best = args.threads
+    nthr = args.threads
     nrun = 0
     while it < total:
         order = rng.permutation(len(train))
@@ -354,8 +357,14 @@ def main() -> None:
                 t.pop("area640")
                 imgs.append(x)
                 tgts.append(t)
+            # Thread count: where another process shares the 2 vCPUs, 1 thread beats 2 (spinning
+            # OpenMP workers); every 100 iterations, 8 iterations on each count pick the faster.
+            if args.threads > 1 and it % 100 < 16:
+                nthr = 1 if it % 100 < 8 else args.threads
+                torch.set_num_threads(nthr)
             for g in opt.param_groups:
                 g["lr"] = lr_at(it)
+            ti = time.time()
             losses = model(imgs, tgts)
             loss = sum(losses.values())
             if not torch.isfinite(loss):
@@ -367,18 +376,28 @@ def main() -> None:
             loss.backward()
             torch.nn.utils.clip_grad_norm_(params, args.clip)
             opt.step()
+            if args.threads > 1 and it % 100 < 16:
+                probe[nthr].append(time.time() - ti)
+                if it % 100 == 15:
+                    t1m, t2m = np.median(probe[1][1:]), np.median(probe[args.threads][1:])
+                    best = 1 if t1m < t2m else args.threads
+                    torch.set_num_threads(best)
+                    if it < 16 or best != last_best:
+                        C.log(f"it {it}: {t1m:.2f} s/it on 1 thread, {t2m:.2f} on {args.threads}: using {best}")
+                    last_best = best
+                    probe.clear()
             for k, v in losses.items():
-                run[k] += float(v)
-            run["total"] += float(loss)
+                run[k] += float(v.detach())
+            run["total"] += loss.item()
             nrun += 1
             it += 1
-            if it == 40 and args.budget_min is not None:
+            if it == 60 and args.budget_min is not None:
                 fit = int(args.budget_min * 60 / ((time.time() - t0) / it))
                 if fit < total:
                     C.log(f"--budget-min {args.budget_min}: {total} -> {fit} iterations "
                           f"({fit / iters_per_epoch:.2f} epochs)")
                     total = max(fit, args.warmup + 50)
-            if it % 50 == 0 or it == total:
+            if it % 50 == 0 or it == total or it in (5, 20):
                 el = time.time() - t0
                 C.log(f"it {it}/{total} lr {lr_at(it - 1):.4f} " + " ".join(f"{k.replace('loss_', '')} {v / nrun:.3f}"
                       for k, v in run.items()) + f" ({el / it:.2f} s/it, eta {el / it * (total - it) / 60:.1f} min)")

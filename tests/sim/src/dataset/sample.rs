@@ -3,7 +3,7 @@
 //!
 //! Owns [`Sample`] and [`make`]. Invariants: everything is drawn from `(seed, index)` alone;
 //! the food kinds and depths follow the task (ScoopNet: every kind; TargetNet: chunk kinds and
-//! jelly; DepthNet: kinds with a depth at the paper's 0.02, 0.04 and 0.055 m).
+//! jelly; DepthNet: the deep kinds (cereal, water, yogurt) at the paper's 0.02, 0.04 and 0.055 m).
 
 use crate::camera::{CameraModel, Frame, Randomisation};
 use crate::dataset::Task;
@@ -50,12 +50,8 @@ pub fn make(base: &WorldConfig, task: Task, seed: u64, index: u64) -> Result<Sam
             FoodKind::SoupTofu,
             FoodKind::Jelly,
         ],
-        Task::DepthNet => &[
-            FoodKind::Cereal,
-            FoodKind::Water,
-            FoodKind::Yogurt,
-            FoodKind::Jelly,
-        ],
+        // DepthNet serves the deep primitive only (jelly is wide: TargetNet's).
+        Task::DepthNet => &[FoodKind::Cereal, FoodKind::Water, FoodKind::Yogurt],
     };
     let mut cfg = base.clone();
     let kind = *kinds.choose(&mut rng).unwrap_or(&FoodKind::Cereal);
