@@ -3,7 +3,10 @@
 
 The paper's network: conv blocks of 32, 64 and 128 filters (3x3, relu), each with batch norm and
 2x2 max pooling, dropout 0.25 after the conv stack, flatten, dense 32 relu, dropout 0.5, dense 1
-linear. Regresses depth_h_m (trained on a standardised target; the exported ONNX outputs metres).
+linear. Regresses the food depth h in metres (trained on a standardised target; the exported ONNX
+outputs metres). By default h is the depth the bowl was served at (`fill_depth_m`: the paper's
+three depth classes, 2, 4 and 5.5 cm); `--target level` regresses the measured settled level
+`depth_h_m` instead, which sits 4-5.5 mm below the 4 and 5.5 cm fills.
 Trains on the seed-1 dataset, evaluates on the held-out seed-2 dataset, exports
 vision/models/depthnet.onnx, checks it with onnxruntime and writes vision/models/depthnet.card.toml.
 
@@ -29,10 +32,13 @@ NAME = "depthnet"
 W, H = 128, 96
 BINS = [0.02, 0.04, 0.055]
 T_MEAN, T_STD = 0.0375, 0.015  # target standardisation (metres)
-LABEL_NOTE = ("the labels cap the bin metric: for jelly, depth_h_m is far below the fill (0.0099 / 0.0292 / 0.0385 m "
-              "at fill 0.020 / 0.040 / 0.055), so the nearest bin of the true depth_h_m misses fill_depth_m for 2/3 "
-              "of jelly frames (bin_accuracy_of_true_depth); for the other foods depth_h_m sits 4-5.5 mm below the "
-              "0.040 and 0.055 fills (about 0.036 and 0.050), leaving 2-6 mm to the bin boundaries 0.030 and 0.0475")
+LABEL_NOTES = {
+    "fill": "h is regressed on fill_depth_m, the depth the bowl was served at (the paper's depth classes); "
+            "mae_m is against the measured settled level depth_h_m, which sits 4-5.5 mm below the 4 and 5.5 cm "
+            "fills, mae_fill_m against the fill",
+    "level": "h is regressed on the measured settled level depth_h_m, which sits 4-5.5 mm below the 4 and 5.5 cm "
+             "fills, so the bin metric (against the fill) is capped by bin_accuracy_of_true_depth",
+}
 MEAN = [0.5, 0.5, 0.5]
 STD = [0.25, 0.25, 0.25]
 
@@ -67,7 +73,7 @@ def metrics(pred: np.ndarray, rows: list[dict]) -> dict:
     fill = np.array([float(r["fill_depth_m"]) for r in rows])
     ok = np.isclose(C.nearest_bin(pred, BINS), fill, atol=1e-6)
     out = dict(mae_m=float(np.abs(pred - depth).mean()), rmse_m=float(np.sqrt(((pred - depth) ** 2).mean())),
-               bin_accuracy=float(ok.mean()))
+               mae_fill_m=float(np.abs(pred - fill).mean()), bin_accuracy=float(ok.mean()))
     # what a perfect depth_h_m regressor would score on the bin metric (label consistency)
     out["bin_accuracy_of_true_depth"] = float(np.isclose(C.nearest_bin(depth, BINS), fill, atol=1e-6).mean())
     # the predicted bin against the bin of the labelled depth_h_m (what a regressor can be asked for)
@@ -93,7 +99,10 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=0, help="torch/numpy seed of the training run")
     ap.add_argument("--out", type=Path, default=C.MODELS)
+    ap.add_argument("--target", choices=["fill", "level"], default="fill",
+                    help="regress the served fill depth (default) or the measured level depth_h_m")
     args = ap.parse_args()
+    target_col = "fill_depth_m" if args.target == "fill" else "depth_h_m"
 
     C.set_threads(args.threads)
     torch.manual_seed(args.seed)
@@ -111,7 +120,7 @@ def main() -> None:
 
     C.log("loading images")
     train_rgb = [C.load_rgb(r["path"]) for r in train_rows]
-    y_train = ((np.array([float(r["depth_h_m"]) for r in train_rows], np.float32) - T_MEAN) / T_STD)
+    y_train = ((np.array([float(r[target_col]) for r in train_rows], np.float32) - T_MEAN) / T_STD)
     x_held = np.stack([C.preprocess_path(r["path"], W, H, C.SCALE_U8, MEAN, STD)[0] for r in held_rows])
 
     net = DepthNet()
@@ -198,7 +207,7 @@ def main() -> None:
         input_=dict(name="image", shape=[1, 3, H, W], layout="NCHW", colour="RGB", resize="area",
                     scale=C.SCALE_U8, mean=MEAN, std=STD),
         outputs=[dict(name="depth_h_m", shape=[1, 1],
-                      meaning="depth of the food in the bowl, metres (regressed depth_h_m)")],
+                      meaning=f"depth h of the food in the bowl, metres (regressed on {target_col})")],
         decode=dict(unit="m", bins=BINS),
         training=dict(
             dataset=C.dataset_command(NAME, args.n_train, C.TRAIN_SEED),
@@ -207,12 +216,13 @@ def main() -> None:
             epochs=args.epochs, time_s=round(train_s, 1), machine=C.machine(),
             onnx_vs_torch_max_abs=float(f"{max_abs:.3g}"),
             batch=args.batch, optimizer=f"Adam, one-cycle lr max {args.lr}",
-            loss=f"smooth L1 on (depth_h_m - {T_MEAN}) / {T_STD}",
+            target=target_col,
+            loss=f"smooth L1 on ({target_col} - {T_MEAN}) / {T_STD}",
             augmentation="rotation +-180 deg about the frame centre, zoom 0.97-1.03, horizontal flip, shift +-3 %, "
                          "brightness/contrast +-8 %; on the 640x480 frame before preprocessing",
             onnx_mb=round(mb, 2)),
         metrics=dict(heldout_n=len(held_rows), **{k: round(v, 5) for k, v in m.items()},
-                     target_bin_accuracy=0.95, target_met=bool(m["bin_accuracy"] >= 0.95), note=LABEL_NOTE,
+                     target_bin_accuracy=0.95, target_met=bool(m["bin_accuracy"] >= 0.95), note=LABEL_NOTES[args.target],
                      bin_accuracy_onnx=round(m_ort["bin_accuracy"], 5), mae_m_onnx=round(m_ort["mae_m"], 5)),
     )
 

@@ -282,7 +282,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--budget-min", type=float, default=None,
-                    help="cap the training wall time: after 60 iterations the iteration count is cut to fit")
+                    help="cap the training wall time: the iteration count follows the measured speed to fit (never above --epochs)")
     ap.add_argument("--load", type=Path, default=None,
                     help="skip training: load this state dict (the script saves out/checkpoints/targetnet.pt)")
     ap.add_argument("--out", type=Path, default=C.MODELS)
@@ -342,8 +342,10 @@ def main() -> None:
         total = 0
     run = collections.defaultdict(float)
     probe = collections.defaultdict(list)
-    last_best = args.threads
-    nthr = args.threads
+    last_best = nthr = args.threads
+    probe_done = False
+    dts: list[float] = []
+    total0 = total
     nrun = 0
     while it < total:
         order = rng.permutation(len(train))
@@ -357,10 +359,11 @@ def main() -> None:
                 t.pop("area640")
                 imgs.append(x)
                 tgts.append(t)
-            # Thread count: where another process shares the 2 vCPUs, 1 thread beats 2 (spinning
-            # OpenMP workers); every 100 iterations, 8 iterations on each count pick the faster.
-            if args.threads > 1 and it % 100 < 16:
-                nthr = 1 if it % 100 < 8 else args.threads
+            # Thread count: where another process shares the 2 vCPUs, 1 thread beats 2 by far
+            # (spinning OpenMP workers); every 200 iterations, 4 iterations on each count pick the faster.
+            probing = args.threads > 1 and it % 200 < 8 and not probe_done
+            if probing:
+                nthr = 1 if it % 200 < 4 else args.threads
                 torch.set_num_threads(nthr)
             for g in opt.param_groups:
                 g["lr"] = lr_at(it)
@@ -376,27 +379,34 @@ def main() -> None:
             loss.backward()
             torch.nn.utils.clip_grad_norm_(params, args.clip)
             opt.step()
-            if args.threads > 1 and it % 100 < 16:
-                probe[nthr].append(time.time() - ti)
-                if it % 100 == 15:
-                    t1m, t2m = np.median(probe[1][1:]), np.median(probe[args.threads][1:])
+            dts.append(time.time() - ti)
+            if probing:
+                probe[nthr].append(dts[-1])
+                t1m = float(np.median(probe[1][1:] or probe[1]))
+                if it % 200 == 7 or (nthr > 1 and dts[-1] > 3 * t1m):
+                    t2m = float(np.median(probe[args.threads][1:] or probe[args.threads]))
                     best = 1 if t1m < t2m else args.threads
                     torch.set_num_threads(best)
-                    if it < 16 or best != last_best:
+                    if it < 8 or best != last_best:
                         C.log(f"it {it}: {t1m:.2f} s/it on 1 thread, {t2m:.2f} on {args.threads}: using {best}")
                     last_best = best
                     probe.clear()
+                    probe_done = True
+            if it % 200 == 199:
+                probe_done = False
+            if args.budget_min is not None and it >= 30 and it % 10 == 0:
+                rate = float(np.median(dts[-30:]))
+                fit = it + int((args.budget_min * 60 - (time.time() - t0)) / rate)
+                new_total = max(min(total0, fit), args.warmup + 50)
+                if abs(new_total - total) > 20:
+                    C.log(f"it {it}: --budget-min {args.budget_min} at {rate:.2f} s/it: {total} -> {new_total} "
+                          f"iterations ({new_total / iters_per_epoch:.2f} epochs)")
+                    total = new_total
             for k, v in losses.items():
                 run[k] += float(v.detach())
             run["total"] += loss.item()
             nrun += 1
             it += 1
-            if it == 60 and args.budget_min is not None:
-                fit = int(args.budget_min * 60 / ((time.time() - t0) / it))
-                if fit < total:
-                    C.log(f"--budget-min {args.budget_min}: {total} -> {fit} iterations "
-                          f"({fit / iters_per_epoch:.2f} epochs)")
-                    total = max(fit, args.warmup + 50)
             if it % 50 == 0 or it == total or it in (5, 20):
                 el = time.time() - t0
                 C.log(f"it {it}/{total} lr {lr_at(it - 1):.4f} " + " ".join(f"{k.replace('loss_', '')} {v / nrun:.3f}"
