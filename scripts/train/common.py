@@ -60,8 +60,11 @@ def set_threads(n: int = 2) -> None:
 
 def simulator() -> str:
     """The simulator binary: $LAVA_SIM, /tmp/lava-sim-train (a frozen copy) or target/release/lava-sim."""
-    for cand in (os.environ.get("LAVA_SIM"), "/tmp/lava-sim-train", str(ROOT / "target/release/lava-sim")):
+    built = ROOT / "target/release/lava-sim"
+    for cand in (os.environ.get("LAVA_SIM"), "/tmp/lava-sim-train", str(built)):
         if cand and os.access(cand, os.X_OK):
+            if cand == "/tmp/lava-sim-train" and built.exists() and built.stat().st_mtime > os.stat(cand).st_mtime:
+                log(f"warning: {cand} is older than {built} (set LAVA_SIM to choose)")
             return cand
     sys.exit("no simulator: build target/release/lava-sim (cargo build --release -p lava-sim) or set LAVA_SIM")
 

@@ -283,6 +283,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--budget-min", type=float, default=None,
                     help="cap the training wall time: the iteration count follows the measured speed to fit (never above --epochs)")
+    ap.add_argument("--init", type=Path, default=None,
+                    help="fine-tune: start training from this state dict instead of ImageNet")
     ap.add_argument("--load", type=Path, default=None,
                     help="skip training: load this state dict (the script saves out/checkpoints/targetnet.pt)")
     ap.add_argument("--out", type=Path, default=C.MODELS)
@@ -335,6 +337,9 @@ def main() -> None:
     C.log(f"training {total} iterations of batch {args.batch} ({args.epochs} epochs)")
     t0 = time.time()
     it = 0
+    if args.init is not None:
+        model.load_state_dict(torch.load(args.init, map_location="cpu"))
+        C.log(f"fine-tuning from {args.init}")
     if args.load is not None:
         model.load_state_dict(torch.load(args.load, map_location="cpu"))
         meta = json.loads(Path(str(args.load) + ".json").read_text())
@@ -523,6 +528,7 @@ def main() -> None:
                                             "including slivers of chunks hidden among soup particles",
                      heldout_images=len(held),
                      **{k: r4(v) for k, v in m.items()},
+                     target_chunk_detection_rate=0.95, target_met=bool(m["chunk_detection_rate"] >= 0.95),
                      chunk_detection_rate_onnx=r4(m_ort["chunk_detection_rate"]),
                      bowl_mask_iou_onnx=r4(m_ort["bowl_mask_iou"])),
     )

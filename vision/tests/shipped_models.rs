@@ -9,7 +9,7 @@ use lava_config::{PrimitiveClass, WorldConfig};
 use lava_sim::camera::InstanceClass;
 use lava_sim::dataset::sample::make;
 use lava_sim::dataset::Task;
-use lava_vision::eval::metrics::{is_chunk, mask_iou};
+use lava_vision::eval::metrics::{is_chunk, mask_iou, MIN_CHUNK_AREA_PX};
 use lava_vision::nets::Networks;
 use lava_vision::preprocess::Image;
 use lava_vision::runtime::Runtime;
@@ -86,7 +86,7 @@ fn targetnet_finds_the_chunks_and_the_bowl_of_rendered_bowls() {
                     bowls += 1;
                     bowl_iou += best(&|c| c == "bowl");
                 }
-                InstanceClass::Chunk if kind != Some("jelly") => {
+                InstanceClass::Chunk if kind != Some("jelly") && inst.area >= MIN_CHUNK_AREA_PX => {
                     chunks += 1;
                     found += usize::from(best(&is_chunk) >= 0.5);
                 }

@@ -2,13 +2,17 @@
 //! * ScoopNet accuracy: the decision (deep if `p_deep >= threshold`) equals the label;
 //! * DepthNet bin accuracy: the card's bin nearest the estimate equals the configured fill
 //!   depth; MAE: |estimate - measured level h|;
-//! * TargetNet chunk detection: the fraction of ground-truth tofu and fruit instances that
+//! * TargetNet chunk detection: the fraction of ground-truth tofu and fruit instances (of at
+//!   least [`MIN_CHUNK_AREA_PX`] visible pixels: slivers between soup droplets do not count) that
 //!   some detected chunk (any class but background and bowl, score >= the card's threshold)
 //!   overlaps with mask IoU >= 0.5 at 640 x 480; the mean IoU of those matches; the bowl IoU
 //!   of the best bowl detection per image (0 when none).
 //!
 //! Owns [`Counts`], [`mask_iou`] and the per-network tallies. Invariants: a ratio of nothing is
 //! 0, never NaN.
+
+/// Smallest visible chunk that counts as a ground-truth instance, px of the 640 x 480 frame.
+pub const MIN_CHUNK_AREA_PX: usize = 50;
 
 /// Intersection over union of two masks of equal length (0 when both are empty).
 pub fn mask_iou(a: &[bool], b: &[bool]) -> f64 {

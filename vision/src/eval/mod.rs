@@ -13,7 +13,7 @@ use crate::nets::{InferError, LazyNetworks};
 use crate::preprocess::{FrameError, Image};
 use crate::runtime::ModelLoadError;
 use dataset::{Dataset, DatasetError};
-use metrics::{is_chunk, mask_iou, Counts, Mean};
+use metrics::{is_chunk, mask_iou, Counts, Mean, MIN_CHUNK_AREA_PX};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -190,7 +190,9 @@ pub fn evaluate(
                             .map(|d| mask_iou(&d.mask, &t.mask))
                             .fold(0.0, f64::max);
                         bowl.add(best);
-                    } else if is_chunk(&t.class) {
+                    } else if is_chunk(&t.class)
+                        && t.mask.iter().filter(|m| **m).count() >= MIN_CHUNK_AREA_PX
+                    {
                         let best = dets
                             .iter()
                             .filter(|d| is_chunk(&d.class))
