@@ -80,7 +80,12 @@ fn without_eval(text: &str) -> String {
 }
 
 /// Writes `report` into the card of its network in `models`.
-pub fn record(models: &Path, report: &EvalReport, dataset: &Path, command: &str) -> Result<(), CardError> {
+pub fn record(
+    models: &Path,
+    report: &EvalReport,
+    dataset: &Path,
+    command: &str,
+) -> Result<(), CardError> {
     let path = crate::nets::card_path(models, report_net(report));
     let text = std::fs::read_to_string(&path).map_err(|source| CardError::Read {
         path: path.clone(),
@@ -103,6 +108,9 @@ mod tests {
     #[test]
     fn only_the_eval_table_is_replaced() {
         let card = "a = 1\n[metrics]\nx = 2\n[metrics.eval]\nold = 3\n[other]\ny = 4\n";
-        assert_eq!(without_eval(card), "a = 1\n[metrics]\nx = 2\n[other]\ny = 4\n");
+        assert_eq!(
+            without_eval(card),
+            "a = 1\n[metrics]\nx = 2\n[other]\ny = 4\n"
+        );
     }
 }
