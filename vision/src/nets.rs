@@ -392,33 +392,35 @@ impl<'r> LazyNetworks<'r> {
 
     /// ScoopNet.
     pub fn scoopnet(&mut self) -> Result<&mut ScoopNet, ModelLoadError> {
-        if self.scoopnet.is_none() {
-            self.scoopnet = Some(ScoopNet::load(self.rt, &self.dir, self.threads)?);
-        }
-        self.scoopnet
-            .as_mut()
-            .ok_or_else(|| unreachable_load(&self.dir))
+        let (rt, dir, threads) = (self.rt, &self.dir, self.threads);
+        get_or_load(&mut self.scoopnet, dir, || ScoopNet::load(rt, dir, threads))
     }
 
     /// TargetNet.
     pub fn targetnet(&mut self) -> Result<&mut TargetNet, ModelLoadError> {
-        if self.targetnet.is_none() {
-            self.targetnet = Some(TargetNet::load(self.rt, &self.dir, self.threads)?);
-        }
-        self.targetnet
-            .as_mut()
-            .ok_or_else(|| unreachable_load(&self.dir))
+        let (rt, dir, threads) = (self.rt, &self.dir, self.threads);
+        get_or_load(&mut self.targetnet, dir, || {
+            TargetNet::load(rt, dir, threads)
+        })
     }
 
     /// DepthNet.
     pub fn depthnet(&mut self) -> Result<&mut DepthNet, ModelLoadError> {
-        if self.depthnet.is_none() {
-            self.depthnet = Some(DepthNet::load(self.rt, &self.dir, self.threads)?);
-        }
-        self.depthnet
-            .as_mut()
-            .ok_or_else(|| unreachable_load(&self.dir))
+        let (rt, dir, threads) = (self.rt, &self.dir, self.threads);
+        get_or_load(&mut self.depthnet, dir, || DepthNet::load(rt, dir, threads))
     }
+}
+
+/// The network in `slot`, loading it first if needed.
+fn get_or_load<'a, T>(
+    slot: &'a mut Option<T>,
+    dir: &Path,
+    load: impl FnOnce() -> Result<T, ModelLoadError>,
+) -> Result<&'a mut T, ModelLoadError> {
+    if slot.is_none() {
+        *slot = Some(load()?);
+    }
+    slot.as_mut().ok_or_else(|| unreachable_load(dir))
 }
 
 fn unreachable_load(dir: &Path) -> ModelLoadError {
