@@ -62,6 +62,20 @@ fn f32_output<'a>(
     }
 }
 
+/// Preprocesses `image`, runs `model` and reads its first output as one value.
+fn run_scalar(
+    model: &mut Model,
+    pre: &Preprocessor,
+    image: &Image,
+    net: &'static str,
+) -> Result<f32, InferError> {
+    let input = pre.run(image)?;
+    let run = |source| InferError::Run { net, source };
+    let out = model.run(&input).map_err(run)?;
+    let name = model.card.outputs.first().map_or("", |o| o.name.as_str());
+    scalar(&out, name).map_err(run)
+}
+
 fn scalar(outputs: &[OutputTensor], name: &str) -> Result<f32, ModelRunError> {
     let (shape, data) = f32_output(outputs, 0, name)?;
     match data {
@@ -109,19 +123,7 @@ impl ScoopNet {
 
     /// Decides for one frame.
     pub fn decide(&mut self, image: &Image) -> Result<ScoopDecision, InferError> {
-        let input = self.pre.run(image)?;
-        let run = |source| InferError::Run {
-            net: "scoopnet",
-            source,
-        };
-        let out = self.model.run(&input).map_err(run)?;
-        let name = self
-            .model
-            .card
-            .outputs
-            .first()
-            .map_or("", |o| o.name.as_str());
-        let p_deep = scalar(&out, name).map_err(run)?;
+        let p_deep = run_scalar(&mut self.model, &self.pre, image, "scoopnet")?;
         Ok(ScoopDecision {
             p_deep,
             deep: p_deep >= self.threshold,
@@ -177,19 +179,7 @@ impl DepthNet {
 
     /// Estimates h for one frame.
     pub fn estimate(&mut self, image: &Image) -> Result<DepthEstimate, InferError> {
-        let input = self.pre.run(image)?;
-        let run = |source| InferError::Run {
-            net: "depthnet",
-            source,
-        };
-        let out = self.model.run(&input).map_err(run)?;
-        let name = self
-            .model
-            .card
-            .outputs
-            .first()
-            .map_or("", |o| o.name.as_str());
-        let h_m = scalar(&out, name).map_err(run)?;
+        let h_m = run_scalar(&mut self.model, &self.pre, image, "depthnet")?;
         Ok(DepthEstimate {
             h_m,
             bin_m: nearest_bin(&self.bins, h_m as f64),
