@@ -5,7 +5,7 @@ mod cmd;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use lava_bc::{BowlPose, TrajectoryFamily};
-use lava_config::{ControllerConfig, ControllerFile};
+use lava_config::{ControllerConfig, WorkcellFile};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -28,6 +28,9 @@ enum Command {
         /// Configuration file (TOML).
         #[arg(long)]
         config: Option<PathBuf>,
+        /// The workcell (bowl, spoon, camera, observation pose; TOML).
+        #[arg(long)]
+        workcell: Option<PathBuf>,
         /// Robot (or simulator) address, overriding the configuration.
         #[arg(long)]
         host: Option<std::net::Ipv4Addr>,
@@ -47,6 +50,22 @@ enum Command {
         #[arg(long)]
         seconds: Option<f64>,
     },
+    /// Check what the compute box lacks for real-time feeding (kernel, limits, governor,
+    /// isolated cores, camera, the robot's reachability and remote-control mode).
+    Doctor {
+        /// Configuration file (TOML).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// The workcell (TOML).
+        #[arg(long)]
+        workcell: Option<PathBuf>,
+        /// Robot (or simulator) address, overriding the configuration.
+        #[arg(long)]
+        host: Option<std::net::Ipv4Addr>,
+        /// Vision's configuration (for the camera device).
+        #[arg(long)]
+        vision: Option<PathBuf>,
+    },
     /// Print timing percentiles of a telemetry CSV and draw its histograms (PNG).
     Report {
         /// The telemetry CSV of `run --telemetry`.
@@ -57,6 +76,9 @@ enum Command {
         /// Configuration file (TOML).
         #[arg(long)]
         config: Option<PathBuf>,
+        /// The workcell (bowl, spoon, camera, observation pose; TOML).
+        #[arg(long)]
+        workcell: Option<PathBuf>,
         /// Robot (or simulator) address, overriding the configuration.
         #[arg(long)]
         host: Option<std::net::Ipv4Addr>,
@@ -69,6 +91,9 @@ enum Command {
         /// Configuration file (TOML).
         #[arg(long)]
         config: Option<PathBuf>,
+        /// The workcell (bowl, spoon, camera, observation pose; TOML).
+        #[arg(long)]
+        workcell: Option<PathBuf>,
         /// Robot (or simulator) address, overriding the configuration.
         #[arg(long)]
         host: Option<std::net::Ipv4Addr>,
@@ -87,9 +112,9 @@ enum Command {
         /// Food depth, m.
         #[arg(long, default_value_t = 0.04)]
         depth: f64,
-        /// Bowl pose in the base frame: x,y,z (m),yaw (rad).
-        #[arg(long, value_delimiter = ',', num_args = 4)]
-        bowl: Option<Vec<f64>>,
+        /// Bowl pose in the base frame: x,y,z (m),yaw (rad), e.g. -0.49,-0.13,0.05,0.
+        #[arg(long, allow_hyphen_values = true, value_parser = cmd::record_demo::parse_bowl)]
+        bowl: Option<BowlPose>,
         /// Stop after this many seconds even without Ctrl-C.
         #[arg(long, default_value_t = 600.0)]
         max_seconds: f64,
@@ -131,12 +156,11 @@ enum Command {
 
 fn load(
     config: &Option<PathBuf>,
+    workcell: &Option<PathBuf>,
     host: Option<std::net::Ipv4Addr>,
 ) -> anyhow::Result<ControllerConfig> {
-    let mut cfg = match config {
-        Some(path) => lava_config::from_file::<ControllerFile>(path)?,
-        None => ControllerConfig::default(),
-    };
+    let workcell = lava_config::from_file_or_default::<WorkcellFile>(workcell.as_deref())?;
+    let mut cfg = lava_config::load_controller(config.as_deref(), &workcell)?;
     if let Some(h) = host {
         cfg.robot.host = h;
     }
@@ -154,6 +178,7 @@ fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::Run {
             config,
+            workcell,
             host,
             library,
             telemetry,
@@ -168,16 +193,43 @@ fn main() -> anyhow::Result<()> {
                 require_rt,
                 seconds,
             };
-            cmd::run::run(&load(&config, host)?, args)
+            cmd::run::run(&load(&config, &workcell, host)?, args)
         }
         Command::Report { file } => cmd::report::run(&file),
+        Command::Doctor {
+            config,
+            workcell,
+            host,
+            vision,
+        } => {
+            let cfg = load(&config, &workcell, host)?;
+            let vision =
+                lava_config::from_file_or_default::<lava_config::VisionFile>(vision.as_deref())?;
+            let device = match vision.source {
+                lava_config::vision::SourceKind::V4l2 { index, .. } => Some(index),
+                _ => None,
+            };
+            let checks = lava_controller::doctor::run_checks(&cfg, device);
+            print!("{}", lava_controller::doctor::render(&checks));
+            let failed = checks
+                .iter()
+                .filter(|c| c.level == lava_controller::doctor::Level::Fail)
+                .count();
+            if failed > 0 {
+                eprintln!("doctor: {failed} check(s) failed");
+                std::process::exit(1);
+            }
+            Ok(())
+        }
         Command::ServoTest {
             config,
+            workcell,
             host,
             seconds,
-        } => cmd::servo_test::run(&load(&config, host)?, seconds),
+        } => cmd::servo_test::run(&load(&config, &workcell, host)?, seconds),
         Command::RecordDemo {
             config,
+            workcell,
             host,
             manifest,
             file,
@@ -187,16 +239,7 @@ fn main() -> anyhow::Result<()> {
             bowl,
             max_seconds,
         } => {
-            let bowl = match bowl.as_deref() {
-                Some([x, y, z, yaw]) => BowlPose {
-                    x: *x,
-                    y: *y,
-                    z: *z,
-                    yaw: *yaw,
-                },
-                Some(other) => anyhow::bail!("--bowl needs x,y,z,yaw, got {} values", other.len()),
-                None => BowlPose::default(),
-            };
+            let bowl = bowl.unwrap_or_default();
             let family = match family {
                 Family::WallGuidedScoop => TrajectoryFamily::WallGuidedScoop,
                 Family::DirectScoop => TrajectoryFamily::DirectScoop,
@@ -210,7 +253,7 @@ fn main() -> anyhow::Result<()> {
                 bowl,
                 max_seconds,
             };
-            cmd::record_demo::run(&load(&config, host)?, args).context("record-demo")
+            cmd::record_demo::run(&load(&config, &workcell, host)?, args).context("record-demo")
         }
         Command::GenDemos {
             out,

@@ -7,6 +7,7 @@ mod common;
 use common::Rig;
 use lava_controller::executor::{ExecutorOutput, Mode};
 use lava_controller::safety::{SafetyFilter, SafetyOutput, Violation};
+use lava_kinematics::JointViolation;
 use lava_msg::{CommandRefusal, ControllerState, FaultCode, PrimitiveCommand};
 
 const MAX_TICKS: u64 = 60 * 500;
@@ -18,9 +19,12 @@ fn dist(a: &[f64; 6], b: &[f64; 6]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Until the executor waits at the observation pose and the arm (which follows servoj with a
+/// lag) has settled there.
 fn to_wait(rig: &mut Rig) {
     assert!(rig.run_until(MAX_TICKS, |r| r.executor.state()
-        == ControllerState::WaitCommand));
+        == ControllerState::WaitCommand
+        && dist(&r.arm.q(), &r.cfg.executor.observation_q) < 1e-4));
 }
 
 fn cycle(rig: &mut Rig, cmd: PrimitiveCommand) -> (Vec<ControllerState>, f64) {
@@ -251,15 +255,22 @@ fn a_violating_target_becomes_a_controlled_stop_within_limits() {
     jump[0] += 0.05;
     let first = filter.filter(&state, ExecutorOutput::Servo(jump));
     assert!(filter.is_stopping());
-    assert_eq!(filter.violation(), Some(Violation::Velocity { joint: 0 }));
+    assert!(
+        matches!(
+            filter.violation(),
+            Some(Violation::Joint(JointViolation::Velocity { joint: 0, .. }))
+        ),
+        "{:?}",
+        filter.violation()
+    );
     assert_ne!(first, SafetyOutput::Servo(jump));
     // The stop's own targets pass the simulator's check, and it ends faulted.
     let mut out = first;
     let mut ticks = 0;
     while let SafetyOutput::Servo(q) = out {
         assert!(rig.arm.check_target(&q, 0.002).is_ok());
-        rig.arm.servo(q, 0.002, 0.1);
-        rig.arm.step();
+        rig.arm.servo(q, lava_sim::arm::ServoLaw::new(300.0, 0.1));
+        assert!(rig.arm.step().is_ok());
         out = rig.filter.filter(&state, ExecutorOutput::Servo(jump));
         ticks += 1;
         assert!(ticks < 1000);

@@ -1,11 +1,17 @@
-//! 100 000 ticks of the executor and the safety filter allocate nothing: full feeding cycles
-//! of every primitive (planned on a real worker thread, which may allocate: the counter is
-//! per thread), refused commands, heartbeats and vision silence.
+//! The tick allocates nothing.
+//!
+//! - 100 000 ticks of the executor and the safety filter: full feeding cycles of every
+//!   primitive (planned on a real worker thread, which may allocate: the counter is per
+//!   thread), refused commands, heartbeats and vision silence;
+//! - whole loop ticks ([`LoopTick::tick`]): the RTDE poll and send through the real client
+//!   session against the simulator's server session in memory (its handling of what the
+//!   client writes runs inside the tick and is counted too), the iceoryx2 receive of real
+//!   commands, executor, safety filter and the tick record, over complete feeding cycles.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 
-use common::Rig;
+use common::{LoopRig, Rig};
 use lava_controller::executor::PlanWorker;
 use lava_msg::{ControllerState, PrimitiveCommand};
 use lava_testkit::{allocations_during, CountingAllocator};
@@ -62,4 +68,36 @@ fn executor_and_safety_filter_allocate_nothing_over_100k_ticks() {
     );
     assert_eq!(rig.sim_violations, 0);
     assert!(!rig.filter.is_faulted(), "{:?}", rig.filter.violation());
+}
+
+#[test]
+fn a_whole_loop_tick_allocates_nothing() {
+    let mut rig = LoopRig::new("lava-test-noalloc");
+    let (mut allocations, mut ticks) = (0u64, 0u64);
+    while rig.core.executor.report().scoops < 3 && ticks < 200_000 {
+        // The world's side, outside the count: the simulator's period and vision's message.
+        let now = rig.vision_and_robot();
+        // The tick, counted.
+        let (_, n) = allocations_during(|| rig.tick(now));
+        allocations += n;
+        ticks += 1;
+    }
+    println!("{ticks} whole loop ticks, 3 feeding cycles: {allocations} allocations");
+    assert_eq!(
+        allocations, 0,
+        "{ticks} whole ticks allocated {allocations} times"
+    );
+    assert_eq!(rig.core.executor.report().scoops, 3, "{ticks} ticks");
+    assert!(
+        !rig.core.filter.is_faulted(),
+        "{:?}",
+        rig.core.filter.fault()
+    );
+    assert_eq!(rig.tick.send_stalls, 0);
+    let robot = &rig.server.borrow().shared.robot;
+    assert_eq!(robot.counters().violations, 0);
+    assert!(
+        robot.counters().targets >= ticks - 10,
+        "the simulator received the targets"
+    );
 }

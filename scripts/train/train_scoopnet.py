@@ -6,7 +6,7 @@ sigmoid = p(deep). BCE loss, Adam, augmentation with rotations, zooms and flips.
 seed-1 dataset, evaluates on the held-out seed-2 dataset, exports vision/models/scoopnet.onnx,
 checks it with onnxruntime and writes vision/models/scoopnet.card.toml.
 
-    .venv-train/bin/python scripts/train/train_scoopnet.py [--n-train 1200 --n-heldout 300 --aug-copies 3 --epochs 8]
+    .venv-train/bin/python scripts/train/train_scoopnet.py [--n-train 2000 --n-heldout 300 --aug-copies 3 --epochs 10]
 """
 
 from __future__ import annotations
@@ -71,9 +71,9 @@ class Exported(nn.Module):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n-train", type=int, default=1200)
+    ap.add_argument("--n-train", type=int, default=2000)
     ap.add_argument("--n-heldout", type=int, default=300)
-    ap.add_argument("--epochs", type=int, default=8, help="passes over the cached augmented features")
+    ap.add_argument("--epochs", type=int, default=10, help="passes over the cached augmented features")
     ap.add_argument("--aug-copies", type=int, default=3, help="augmented copies of each training image")
     ap.add_argument("--batch", type=int, default=32)
     ap.add_argument("--lr", type=float, default=1e-3)

@@ -28,3 +28,26 @@ def bounded(what: str, timeout: float, fn, *args):
     if "error" in box:
         raise box["error"]
     return box.get("value")
+
+
+RESULT_PREFIX = "PEER_RESULT "  # conftest's runner looks for this prefix
+
+
+def run_child(scenarios: dict) -> None:
+    """The child side of a peer test file: `python FILE SCENARIO HOST` runs one scenario
+    against the simulator at HOST and prints its result as one JSON line."""
+    import json
+    import sys
+
+    name, host = sys.argv[1], sys.argv[2]
+    res = scenarios[name](host)
+    print(RESULT_PREFIX + json.dumps(res), flush=True)
+    sys.exit(0)
+
+
+def fmt(res: dict) -> str:
+    """A child's result and ur_rtde's own output, for an assertion message."""
+    import json
+
+    shown = {k: v for k, v in res.items() if k != "_client_output"}
+    return json.dumps(shown, indent=1)[:3000] + "\n--- ur_rtde output ---\n" + res.get("_client_output", "")

@@ -7,16 +7,11 @@ simulator through ur_rtde and prints one JSON result line.
 
 from __future__ import annotations
 
-import json
 import math
-import os
-import sys
-import threading
 import time
 
-from peer_util import bounded
+from peer_util import bounded, fmt, run_child
 
-RESULT_PREFIX = "PEER_RESULT "
 
 PERIOD = 0.002  # 500 Hz
 STEPS = 1000  # 2 s
@@ -192,6 +187,16 @@ def scenario_watchdog(host: str) -> dict:
     t_quiet = time.monotonic()
     stopped_after = _wait_runtime_state(r, 1, 2.0)
     quiet_s = time.monotonic() - t_quiet
+    # The state package that reports runtime_state 1 must also clear "program running"
+    # (robot_status_bits bit 1), which is what isProgramRunning() reads.
+    status_bits_after = r.getRobotStatus()
+    # The control interface reads its own state package, on its own connection and thread:
+    # it sees the stop a period or two after the receive interface (more on a loaded host).
+    # Wait for its view, within a bound, before asking it.
+    t_seen = time.monotonic()
+    while c.isProgramRunning() and time.monotonic() - t_seen < 1.0:
+        time.sleep(0.002)
+    control_view_lag_s = time.monotonic() - t_seen
     running_after = c.isProgramRunning()
     bounded("c.disconnect()", 5.0, c.disconnect)
     bounded("r.disconnect()", 5.0, r.disconnect)
@@ -202,6 +207,8 @@ def scenario_watchdog(host: str) -> dict:
         "runtime_while_kicked": runtime_while_kicked,
         "stopped_after_s": stopped_after,
         "quiet_s": quiet_s,
+        "status_bits_after": status_bits_after,
+        "control_view_lag_s": control_view_lag_s,
         "running_after": running_after,
     }
 
@@ -209,10 +216,7 @@ def scenario_watchdog(host: str) -> dict:
 SCENARIOS = {"servo": scenario_servo, "reconnect": scenario_reconnect, "watchdog": scenario_watchdog}
 
 if __name__ == "__main__":
-    name, host = sys.argv[1], sys.argv[2]
-    res = SCENARIOS[name](host)
-    print(RESULT_PREFIX + json.dumps(res), flush=True)
-    sys.exit(0)
+    run_child(SCENARIOS)
 
 
 # --------------------------------------------------------------------------- pytest side
@@ -220,9 +224,7 @@ if __name__ == "__main__":
 import pytest  # noqa: E402
 
 
-def _fmt(res: dict) -> str:
-    shown = {k: v for k, v in res.items() if k != "_client_output"}
-    return json.dumps(shown, indent=1)[:3000] + "\n--- ur_rtde output ---\n" + res.get("_client_output", "")
+_fmt = fmt
 
 
 def test_servoj_stream_moves_the_arm(fresh_sim, peer):
@@ -281,4 +283,10 @@ def test_watchdog_stops_program_when_not_kicked(fresh_sim, peer):
     assert res["stopped_after_s"] is not None and res["stopped_after_s"] < 1.0, (
         f"program still running {res['quiet_s']:.2f} s after the last kick of a 10 Hz watchdog\n{info}"
     )
-    assert not res["running_after"], f"isProgramRunning() still True after watchdog expiry\n{info}"
+    assert res["status_bits_after"] & 0b10 == 0, (
+        f"robot_status_bits {res['status_bits_after']:#b} still say 'program running' with runtime_state 1\n{info}"
+    )
+    assert not res["running_after"], (
+        f"isProgramRunning() still True {res['control_view_lag_s']:.2f} s after the receive interface saw "
+        f"the watchdog stop\n{info}"
+    )

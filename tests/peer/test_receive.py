@@ -7,16 +7,11 @@ simulator through ur_rtde and prints one JSON result line.
 
 from __future__ import annotations
 
-import json
 import math
-import os
-import sys
-import threading
 import time
 
-from peer_util import bounded
+from peer_util import bounded, fmt, run_child
 
-RESULT_PREFIX = "PEER_RESULT "
 CHILD_TIMEOUT_S = 20.0
 
 
@@ -113,10 +108,7 @@ def scenario_multi(host: str) -> dict:
 SCENARIOS = {"receive": scenario_receive, "multi": scenario_multi}
 
 if __name__ == "__main__":
-    name, host = sys.argv[1], sys.argv[2]
-    res = SCENARIOS[name](host)
-    print(RESULT_PREFIX + json.dumps(res), flush=True)
-    sys.exit(0)
+    run_child(SCENARIOS)
 
 
 # --------------------------------------------------------------------------- pytest side
@@ -124,9 +116,7 @@ if __name__ == "__main__":
 import pytest  # noqa: E402
 
 
-def _fmt(res: dict) -> str:
-    shown = {k: v for k, v in res.items() if k != "_client_output"}
-    return json.dumps(shown, indent=1)[:3000] + "\n--- ur_rtde output ---\n" + res.get("_client_output", "")
+_fmt = fmt
 
 
 def test_receive_streams_at_500hz_from_home(sim, peer):

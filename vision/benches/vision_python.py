@@ -1,9 +1,14 @@
 """Python baseline of the vision benchmark: the same steps as lava-vision (OpenCV INTER_AREA
 resize of the 640x480 RGB frame, scale/mean/std from the model card, NCHW, onnxruntime run,
-TargetNet masks upsampled to 640x480 and thresholded) on the same models and images.
+TargetNet detections filtered by the card's score threshold and their masks thresholded at the
+network's resolution, as lava_vision::mask::Mask keeps them) on the same models and images.
 
-usage: vision_python.py MODELS_DIR THREADS ROUNDS IMAGE...
-prints {"scoopnet": [p50_ms, p99_ms], "targetnet": [...], "depthnet": [...]}
+usage: vision_python.py MODELS_DIR THREADS ROUNDS N_SCOOP IMAGE...   (the first N_SCOOP images
+are the ScoopNet/DepthNet frames, the rest TargetNet frames)
+prints {"scoopnet": [ms, ms, ...], "targetnet": [...], "depthnet": [...], "wide": [...],
+"deep": [...]}, one value per call; wide = ScoopNet + TargetNet, deep = ScoopNet + DepthNet on
+one frame. The Rust bench interleaves runs of this script with its own rounds and takes the
+percentiles over all of them.
 """
 import json
 import sys
@@ -39,27 +44,37 @@ def step(name, card, sess, rgb):
     if name == "targetnet":
         boxes, labels, scores, masks = out
         keep = scores >= card["decode"]["score_threshold"]
-        for m in masks[keep]:
-            big = cv2.resize(m[0], (640, 480), interpolation=cv2.INTER_LINEAR)
-            _ = big >= card["decode"]["mask_threshold"]
+        return masks[keep][:, 0] >= card["decode"]["mask_threshold"]
     return out
 
 
 def main():
-    models, threads, rounds = Path(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
-    images = [cv2.cvtColor(cv2.imread(p, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB) for p in sys.argv[4:]]
+    models, threads, rounds, n_scoop = Path(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+    images = [cv2.cvtColor(cv2.imread(p, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB) for p in sys.argv[5:]]
+    scoop_frames, target_frames = images[:n_scoop], images[n_scoop:]
     nets = {n: load(models, n, threads) for n in ("scoopnet", "targetnet", "depthnet")}
     for name, (card, sess) in nets.items():
         for _ in range(2):
             step(name, card, sess, images[0])
-    times = {n: [] for n in nets}
+
+    def timed(name, rgb):
+        card, sess = nets[name]
+        t = time.perf_counter()
+        step(name, card, sess, rgb)
+        return (time.perf_counter() - t) * 1e3
+
+    times = {k: [] for k in ("scoopnet", "targetnet", "depthnet", "wide", "deep")}
     for _ in range(rounds):
-        for rgb in images:
-            for name, (card, sess) in nets.items():
-                t = time.perf_counter()
-                step(name, card, sess, rgb)
-                times[name].append((time.perf_counter() - t) * 1e3)
-    print(json.dumps({n: [float(np.percentile(v, 50)), float(np.percentile(v, 99))] for n, v in times.items()}))
+        for rgb in scoop_frames:
+            s, d = timed("scoopnet", rgb), timed("depthnet", rgb)
+            times["scoopnet"].append(s)
+            times["depthnet"].append(d)
+            times["deep"].append(s + d)
+        for rgb in target_frames:
+            s, t = timed("scoopnet", rgb), timed("targetnet", rgb)
+            times["targetnet"].append(t)
+            times["wide"].append(s + t)
+    print(json.dumps(times))
 
 
 if __name__ == "__main__":

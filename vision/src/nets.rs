@@ -5,10 +5,11 @@
 //!
 //! Invariants: a network is built only from a card of its own name; decoding never indexes
 //! past an output (a wrong output shape is a [`ModelRunError::OutputShape`]); TargetNet's boxes
-//! and masks are returned in 640 x 480 frame pixels.
+//! are returned in 640 x 480 frame pixels, its masks at the network's resolution ([`Mask`]).
 
 use crate::card::{Decode, NetName};
-use crate::preprocess::{upsample, FrameError, Image, Preprocessor};
+use crate::mask::Mask;
+use crate::preprocess::{FrameError, Image, Preprocessor};
 use crate::runtime::{Model, ModelLoadError, ModelRunError, OutputTensor, Runtime};
 use lava_msg::frame::{FRAME_HEIGHT, FRAME_WIDTH};
 use std::path::{Path, PathBuf};
@@ -65,13 +66,13 @@ fn f32_output<'a>(
 /// Preprocesses `image`, runs `model` and reads its first output as one value.
 fn run_scalar(
     model: &mut Model,
-    pre: &Preprocessor,
+    pre: &mut Preprocessor,
     image: &Image,
     net: &'static str,
 ) -> Result<f32, InferError> {
     let input = pre.run(image)?;
     let run = |source| InferError::Run { net, source };
-    let out = model.run(&input).map_err(run)?;
+    let out = model.run(input).map_err(run)?;
     let name = model.card.outputs.first().map_or("", |o| o.name.as_str());
     scalar(&out, name).map_err(run)
 }
@@ -123,7 +124,7 @@ impl ScoopNet {
 
     /// Decides for one frame.
     pub fn decide(&mut self, image: &Image) -> Result<ScoopDecision, InferError> {
-        let p_deep = run_scalar(&mut self.model, &self.pre, image, "scoopnet")?;
+        let p_deep = run_scalar(&mut self.model, &mut self.pre, image, "scoopnet")?;
         Ok(ScoopDecision {
             p_deep,
             deep: p_deep >= self.threshold,
@@ -179,7 +180,7 @@ impl DepthNet {
 
     /// Estimates h for one frame.
     pub fn estimate(&mut self, image: &Image) -> Result<DepthEstimate, InferError> {
-        let h_m = run_scalar(&mut self.model, &self.pre, image, "depthnet")?;
+        let h_m = run_scalar(&mut self.model, &mut self.pre, image, "depthnet")?;
         Ok(DepthEstimate {
             h_m,
             bin_m: nearest_bin(&self.bins, h_m as f64),
@@ -198,14 +199,14 @@ pub struct Detection {
     pub score: f32,
     /// x1, y1, x2, y2 in 640 x 480 pixels.
     pub bbox: [f32; 4],
-    /// 640 x 480 mask, row-major.
-    pub mask: Vec<bool>,
+    /// The mask at the network's resolution, covering the whole frame.
+    pub mask: Mask,
 }
 
 impl Detection {
-    /// Mask pixels.
-    pub fn area(&self) -> usize {
-        self.mask.iter().filter(|m| **m).count()
+    /// Mask area in frame pixels.
+    pub fn area(&self) -> f32 {
+        self.mask.frame_area()
     }
 }
 
@@ -253,6 +254,11 @@ impl TargetNet {
         &self.classes
     }
 
+    /// The card's score threshold: `detect` returns only detections scoring at least this.
+    pub fn score_threshold(&self) -> f32 {
+        self.score_threshold
+    }
+
     /// Instances in one frame with a score at least the card's threshold.
     pub fn detect(&mut self, image: &Image) -> Result<Vec<Detection>, InferError> {
         let input = self.pre.run(image)?;
@@ -260,7 +266,7 @@ impl TargetNet {
             net: "targetnet",
             source,
         };
-        let out = self.model.run(&input).map_err(run)?;
+        let out = self.model.run(input).map_err(run)?;
         self.decode(&out).map_err(|e| match e {
             DecodeError::Run(source) => run(source),
             DecodeError::Frame(f) => InferError::Frame(f),
@@ -299,7 +305,9 @@ impl TargetNet {
             }
             let b = &boxes[4 * i..4 * i + 4];
             let map = &masks[i * mh * mw..(i + 1) * mh * mw];
-            let big = upsample(map, mw, mh)?;
+            let bits = map.iter().map(|p| *p >= self.mask_threshold).collect();
+            let mask =
+                Mask::new(mw, mh, bits).ok_or_else(|| bad("masks", mshape, "[n, 1, H, W]"))?;
             let label = labels[i];
             found.push(Detection {
                 class: usize::try_from(label)
@@ -310,7 +318,7 @@ impl TargetNet {
                 label,
                 score: scores[i],
                 bbox: [b[0] * sx, b[1] * sy, b[2] * sx, b[3] * sy],
-                mask: big.iter().map(|p| *p >= self.mask_threshold).collect(),
+                mask,
             });
         }
         Ok(found)

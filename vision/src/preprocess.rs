@@ -9,6 +9,7 @@
 use crate::card::InputSpec;
 use lava_msg::frame::{FRAME_BYTES, FRAME_HEIGHT, FRAME_WIDTH};
 use ndarray::Array4;
+use opencv::boxed_ref::BoxedRef;
 use opencv::core::{Mat, Size};
 use opencv::prelude::*;
 use std::path::{Path, PathBuf};
@@ -111,50 +112,85 @@ impl Image {
 
     /// The image as an OpenCV 8UC3 matrix (a copy).
     pub fn to_mat(&self) -> Result<Mat, FrameError> {
+        self.with_mat(|m| m.try_clone().map_err(cv("clone")))
+    }
+
+    /// Calls `f` with the image as an OpenCV 8UC3 matrix borrowing the pixels (no copy).
+    pub fn with_mat<T>(
+        &self,
+        f: impl FnOnce(&BoxedRef<'_, Mat>) -> Result<T, FrameError>,
+    ) -> Result<T, FrameError> {
         let flat = Mat::from_slice(&self.rgb).map_err(cv("from_slice"))?;
         let shaped = flat
             .reshape(3, FRAME_HEIGHT as i32)
             .map_err(cv("reshape"))?;
-        shaped.try_clone().map_err(cv("clone"))
+        f(&shaped)
     }
 }
 
-/// The preprocessing of one model card.
+/// The preprocessing of one model card. The frame is read in place (borrowed, not copied) and
+/// the input tensor is kept from call to call; only OpenCV's small resized image is allocated
+/// per call.
 #[derive(Debug, Clone)]
 pub struct Preprocessor {
     spec: InputSpec,
+    /// Per channel: x * gain + offset = (x * scale - mean) / std.
+    gain: [f32; 3],
+    offset: [f32; 3],
+    input: Array4<f32>,
 }
 
 impl Preprocessor {
     /// For a card's input.
     pub fn new(spec: &InputSpec) -> Preprocessor {
-        Preprocessor { spec: spec.clone() }
+        let gain = std::array::from_fn(|c| spec.scale / spec.std[c]);
+        let offset = std::array::from_fn(|c| -spec.mean[c] / spec.std[c]);
+        Preprocessor {
+            spec: spec.clone(),
+            gain,
+            offset,
+            input: Array4::<f32>::zeros((1, 3, spec.height, spec.width)),
+        }
     }
 
-    /// The network input for `image`.
-    pub fn run(&self, image: &Image) -> Result<Array4<f32>, FrameError> {
-        let src = image.to_mat()?;
+    /// The network input for `image`, in the preprocessor's own tensor (valid until the next
+    /// call).
+    pub fn run(&mut self, image: &Image) -> Result<&Array4<f32>, FrameError> {
         let (w, h) = (self.spec.width, self.spec.height);
         let mut small = Mat::default();
-        opencv::imgproc::resize(
-            &src,
-            &mut small,
-            Size::new(w as i32, h as i32),
-            0.0,
-            0.0,
-            opencv::imgproc::INTER_AREA,
-        )
-        .map_err(cv("resize"))?;
+        image.with_mat(|src| {
+            opencv::imgproc::resize(
+                src,
+                &mut small,
+                Size::new(w as i32, h as i32),
+                0.0,
+                0.0,
+                opencv::imgproc::INTER_AREA,
+            )
+            .map_err(cv("resize"))
+        })?;
         let bytes = small.data_bytes().map_err(cv("data"))?;
-        let mut out = Array4::<f32>::zeros((1, 3, h, w));
-        let s = &self.spec;
-        for (i, px) in bytes.chunks_exact(3).enumerate() {
-            let (y, x) = (i / w, i % w);
-            for c in 0..3 {
-                out[[0, c, y, x]] = (px[c] as f32 * s.scale - s.mean[c]) / s.std[c];
-            }
+        let plane = w * h;
+        let bad = |message: &str| FrameError::OpenCv {
+            step: "resize",
+            message: message.to_owned(),
+        };
+        let out = self
+            .input
+            .as_slice_mut()
+            .ok_or_else(|| bad("input tensor not contiguous"))?;
+        if bytes.len() != 3 * plane || out.len() != 3 * plane {
+            return Err(bad("resized frame of an unexpected size"));
         }
-        Ok(out)
+        let (r, rest) = out.split_at_mut(plane);
+        let (g, b) = rest.split_at_mut(plane);
+        let (ga, of) = (self.gain, self.offset);
+        for (((px, r), g), b) in bytes.chunks_exact(3).zip(r).zip(g).zip(b) {
+            *r = px[0] as f32 * ga[0] + of[0];
+            *g = px[1] as f32 * ga[1] + of[1];
+            *b = px[2] as f32 * ga[2] + of[2];
+        }
+        Ok(&self.input)
     }
 }
 

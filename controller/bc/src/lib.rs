@@ -14,6 +14,8 @@
 //! * [`generator`] — synthetic human-like demonstrations;
 //! * [`resample`], [`weiszfeld`], [`fit`], [`library`] — fitting and the
 //!   versioned library file;
+//! * [`min_jerk`] — the one minimum-jerk profile and joint move (planner transit,
+//!   waypoint strokes, the executor's point moves);
 //! * [`waypoint_path`] — minimum-jerk waypoint paths (generator, align);
 //! * [`planner`] — primitives → joint trajectories;
 //! * [`plot`] — PNG plots;
@@ -37,6 +39,7 @@ pub mod fit;
 pub mod generator;
 pub mod library;
 pub mod manifest;
+pub mod min_jerk;
 pub mod planner;
 pub mod plot;
 pub mod resample;

@@ -1,6 +1,6 @@
 //! Smooth spoon-tip paths through waypoints, as superposed minimum-jerk strokes.
 //!
-//! Owns [`Waypoint`], [`WaypointPath`] and [`min_jerk`]. A path starts at
+//! Owns [`Waypoint`] and [`WaypointPath`] (strokes shaped by [`min_jerk`]). A path starts at
 //! waypoint 0 and adds, for every later waypoint `k`, the displacement
 //! `W_k − W_{k−1}` shaped by a minimum-jerk profile over its own duration.
 //! Consecutive strokes may overlap in time (a model of human reaching as
@@ -8,6 +8,8 @@
 //! stops at every waypoint. Invariants: the path starts at `W_0` and ends at
 //! `W_last`, at rest at both ends, and is C² in between.
 
+// Re-exported where the strokes use it (the one profile lives in `crate::min_jerk`).
+pub use crate::min_jerk::min_jerk;
 use nalgebra::Vector3;
 
 /// A pose the spoon tip heads for, in the bowl frame.
@@ -21,12 +23,6 @@ pub struct Waypoint {
     pub pitch: f64,
     /// Duration of the stroke that reaches this waypoint (s); unused for `W_0`.
     pub duration: f64,
-}
-
-/// Minimum-jerk profile `10τ³ − 15τ⁴ + 6τ⁵`, clamped to `[0, 1]`.
-pub fn min_jerk(tau: f64) -> f64 {
-    let t = tau.clamp(0.0, 1.0);
-    t * t * t * (10.0 + t * (-15.0 + 6.0 * t))
 }
 
 /// Waypoints plus stroke timing.

@@ -25,10 +25,10 @@ fn planner(cfg: PlannerConfig) -> Planner {
 fn assert_within_limits(traj: &PlannedTrajectory, cfg: &PlannerConfig) -> Result<(), String> {
     let (v, a) = traj.bounds();
     for j in 0..6 {
-        if v[j] > cfg.max_velocity[j] * (1.0 + 1e-9) {
+        if v[j] > cfg.joint_limits.max_velocity[j] * (1.0 + 1e-9) {
             return Err(format!("exact velocity bound joint {j}: {}", v[j]));
         }
-        if a[j] > cfg.max_acceleration[j] * (1.0 + 1e-9) {
+        if a[j] > cfg.joint_limits.max_acceleration[j] * (1.0 + 1e-9) {
             return Err(format!("exact acceleration bound joint {j}: {}", a[j]));
         }
     }
@@ -38,14 +38,14 @@ fn assert_within_limits(traj: &PlannedTrajectory, cfg: &PlannerConfig) -> Result
     for k in 1..steps {
         let s = traj.sample(k as f64 * dt);
         for j in 0..6 {
-            if s.qd[j].abs() > cfg.max_velocity[j] * (1.0 + 1e-9) {
+            if s.qd[j].abs() > cfg.joint_limits.max_velocity[j] * (1.0 + 1e-9) {
                 return Err(format!(
                     "t = {}: joint {j} velocity {}",
                     k as f64 * dt,
                     s.qd[j]
                 ));
             }
-            if s.qdd[j].abs() > cfg.max_acceleration[j] * (1.0 + 1e-9) {
+            if s.qdd[j].abs() > cfg.joint_limits.max_acceleration[j] * (1.0 + 1e-9) {
                 return Err(format!(
                     "t = {}: joint {j} acceleration {}",
                     k as f64 * dt,
@@ -54,7 +54,7 @@ fn assert_within_limits(traj: &PlannedTrajectory, cfg: &PlannerConfig) -> Result
             }
             // The reported velocity is consistent with the positions.
             let fd = (s.q[j] - prev.q[j]) / dt;
-            if fd.abs() > cfg.max_velocity[j] * (1.0 + 1e-6) {
+            if fd.abs() > cfg.joint_limits.max_velocity[j] * (1.0 + 1e-6) {
                 return Err(format!(
                     "t = {}: joint {j} finite-difference velocity {fd}",
                     k as f64 * dt
@@ -160,7 +160,7 @@ fn a_jump_between_samples_is_a_discontinuity() {
 
 #[test]
 fn tight_joint_limits_are_reported_as_joint_limit_faults() {
-    let mut limits = JointLimits::UR5E;
+    let mut limits = PlannerConfig::default().joint_limits;
     // Wrist 3 may not turn past −0.5 rad; the scoop's heading needs more.
     limits.upper[5] = -2.0;
     limits.lower[5] = -2.6;
@@ -259,10 +259,14 @@ proptest! {
         amax in 0.5f64..8.0,
         dq in proptest::array::uniform6(-0.3f64..0.3),
     ) {
+        let default = PlannerConfig::default();
         let cfg = PlannerConfig {
-            max_velocity: [vmax; 6],
-            max_acceleration: [amax; 6],
-            ..PlannerConfig::default()
+            joint_limits: JointLimits {
+                max_velocity: [vmax; 6],
+                max_acceleration: [amax; 6],
+                ..default.joint_limits
+            },
+            ..default
         };
         let prim = match kind {
             0 => Primitive::WallGuidedScoop { delta, gamma },
@@ -277,4 +281,34 @@ proptest! {
         prop_assert_eq!(traj.sample(0.0).q, start);
         assert_within_limits(&traj, &cfg).map_err(TestCaseError::fail)?;
     }
+}
+
+#[test]
+fn the_fixed_scoop_turns_wrist_2_by_the_papers_angle_within_the_limits() {
+    let cfg = PlannerConfig::default();
+    let p = planner(cfg);
+    let traj = p.plan(&Primitive::FixedScoop, &HOME_JOINTS).unwrap();
+    assert_within_limits(&traj, &cfg).unwrap();
+    // The last part is the sweep: wrist 2 turns by -0.6 rad, the other joints hold.
+    let end = traj.sample(traj.duration()).q;
+    let n = 400;
+    let qs: Vec<[f64; 6]> = (0..=n)
+        .map(|i| traj.sample(traj.duration() * i as f64 / n as f64).q)
+        .collect();
+    // Find where the sweep starts: the last sample whose joint 4 is 0.6 rad above the end.
+    let start = qs
+        .iter()
+        .rposition(|q| (q[4] - end[4] - 0.6).abs() < 1e-3)
+        .expect("a sweep of 0.6 rad on wrist 2");
+    for q in &qs[start..] {
+        for j in [0, 1, 2, 3, 5] {
+            assert!(
+                (q[j] - end[j]).abs() < 1e-3,
+                "joint {j} moved in the sweep: {q:?} vs {end:?}"
+            );
+        }
+    }
+    // The same path whatever the food: no parameters at all.
+    let again = p.plan(&Primitive::FixedScoop, &HOME_JOINTS).unwrap();
+    assert_eq!(again.sample(1.3).q, traj.sample(1.3).q);
 }

@@ -75,3 +75,45 @@ pub fn run(cfg: &ControllerConfig, args: RecordArgs<'_>) -> anyhow::Result<()> {
     );
     Ok(())
 }
+
+/// Parses `--bowl x,y,z,yaw` (metres, radians; negative values allowed): four finite numbers
+/// separated by commas. The error names what is wrong.
+pub fn parse_bowl(text: &str) -> Result<BowlPose, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let [x, y, z, yaw] = parts.as_slice() else {
+        return Err(format!(
+            "needs 4 numbers x,y,z,yaw (m, m, m, rad), got {} in {text:?}",
+            parts.len()
+        ));
+    };
+    let number = |name: &str, s: &str| -> Result<f64, String> {
+        match s.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(format!("{name} is not a finite number: {s:?}")),
+        }
+    };
+    Ok(BowlPose {
+        x: number("x", x)?,
+        y: number("y", y)?,
+        z: number("z", z)?,
+        yaw: number("yaw", yaw)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_bowl;
+
+    #[test]
+    fn negative_values_in_the_comma_form_parse() {
+        let b = parse_bowl("-0.49,-0.13,0.05,0").unwrap();
+        assert_eq!((b.x, b.y, b.z, b.yaw), (-0.49, -0.13, 0.05, 0.0));
+    }
+
+    #[test]
+    fn bad_bowl_poses_are_refused_naming_what_is_wrong() {
+        assert!(parse_bowl("1,2,3").unwrap_err().contains("got 3"));
+        assert!(parse_bowl("1,2,3,nan").unwrap_err().contains("yaw"));
+        assert!(parse_bowl("1,a,3,4").unwrap_err().contains("y is not"));
+    }
+}

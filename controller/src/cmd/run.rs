@@ -3,23 +3,21 @@
 //! 500 Hz loop on its own real-time thread until Ctrl-C / SIGTERM (or `--seconds`).
 
 use anyhow::Context;
-use lava_bc::{Planner, PlannerConfig, TrajectoryLibrary};
+use lava_bc::{Planner, TrajectoryLibrary};
 use lava_config::ControllerConfig;
 use lava_controller::executor::{Executor, PlanWorker};
 use lava_controller::link::RobotLink;
 use lava_controller::rt::control_loop::{self, LoopParts};
-use lava_controller::rt::ring::TickRing;
+use lava_controller::rt::ring::{tick_ring, RING_TICKS};
 use lava_controller::rt::tick::{TickCore, TickRecord};
 use lava_controller::safety::SafetyFilter;
 use lava_controller::telemetry::TelemetryDrain;
+use lava_controller::workcell::planner_config;
 use lava_msg::service;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-/// Ticks the telemetry ring holds (16 s at 500 Hz).
-const RING_TICKS: usize = 8192;
 
 /// `run`'s options.
 #[derive(Debug)]
@@ -40,7 +38,7 @@ pub struct RunArgs {
 pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
     let library = TrajectoryLibrary::load(&args.library)
         .with_context(|| format!("loading the trajectory library {}", args.library.display()))?;
-    let planner = Planner::new(library, PlannerConfig::default()).context("planner")?;
+    let planner = Planner::new(library, planner_config(&cfg.workcell)).context("planner")?;
     let worker = PlanWorker::new(planner, cfg.executor.lift_height);
     let handoff = Arc::new(worker.new_handoff());
 
@@ -52,7 +50,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
     let planner_thread = worker
         .spawn(handoff.clone(), planner_stop.clone())
         .context("planner thread")?;
-    let ring = Arc::new(TickRing::new(RING_TICKS, TickRecord::default()));
+    let (ring, ring_out, ring_stats) = tick_ring::<TickRecord, RING_TICKS>();
     let drain_stop = Arc::new(AtomicBool::new(false));
     let p = &args.service_prefix;
     let drain = TelemetryDrain {
@@ -61,7 +59,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         telemetry_service: service::scoped(p, service::TICK_TELEMETRY),
         status_every_ticks: cfg.rt.status_every_ticks,
     }
-    .spawn(ring.clone(), drain_stop.clone())
+    .spawn(ring_out, drain_stop.clone())
     .context("telemetry thread")?;
 
     let link = RobotLink::open(cfg).with_context(|| format!("robot link to {}", cfg.robot.host))?;
@@ -72,7 +70,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         link,
         core: TickCore::new(executor, filter),
         cfg: cfg.clone(),
-        ring: ring.clone(),
+        ring,
         stop: stop.clone(),
         command_service: service::scoped(p, service::PRIMITIVE_COMMAND),
         require_rt: args.require_rt,
@@ -105,7 +103,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         "run: {} ticks, {} overruns, {} telemetry records dropped; PREEMPT_RT {}, SCHED_FIFO {:?}, memory locked {}, cpu {:?}; fault {:?}",
         summary.ticks,
         summary.overruns,
-        ring.dropped(),
+        ring_stats.dropped(),
         rt.preempt_rt,
         rt.fifo_priority,
         rt.memory_locked,

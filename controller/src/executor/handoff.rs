@@ -60,6 +60,8 @@ pub struct PlanRequest {
     pub kind: CommandKind,
     /// Its parameters.
     pub params: [f64; 3],
+    /// The bowl pose it carried (x, y, z, yaw; `None`: the planner's nominal bowl).
+    pub bowl: Option<[f64; 4]>,
     /// Joints the trajectory starts from.
     pub start_q: [f64; 6],
     /// The buffer to plan into.
@@ -209,6 +211,7 @@ mod tests {
             sequence,
             kind: CommandKind::DirectScoop,
             params: [0.03, 0.0, 0.0],
+            bowl: None,
             start_q: [0.0; 6],
             slot,
         }

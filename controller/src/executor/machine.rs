@@ -1,5 +1,9 @@
 //! [`Executor`]: the feeding cycle as a step function of (now, robot state, newest command).
 //!
+//! [`Executor::step`] advances the motion clock, takes the command, then runs the current
+//! mode's own step function (`start`, `moving_to_observation`, `wait`, `planning`, `execute`,
+//! `moving`, `transfer`); a mode that ends hands over to the next within the same tick.
+//!
 //! Invariants:
 //! - a step allocates nothing, takes no lock, makes no system call and cannot panic;
 //! - motion time advances exactly one servo period per step, so a late tick delays the
@@ -10,17 +14,31 @@
 //!   one-command queue (a newer one replaces it); an invalid one is refused at once;
 //! - once the robot is seen not operational the executor stops for good.
 
-use super::handoff::{PlanHandoff, PlanRequest, Slot};
+use super::handoff::{PlanHandoff, PlanReady, PlanRequest, Slot};
 use super::mode::Mode;
 use super::output::ExecutorOutput;
-use super::point_move::PointMove;
 use crate::link::RobotState;
+use lava_bc::min_jerk::MinJerkMove;
 use lava_config::ExecutorParams;
 use lava_msg::{
     validate_command, CommandKind, CommandLimits, CommandRefusal, ControllerState,
     ControllerStatus, PrimitiveCommand, ValidCommand,
 };
 use std::sync::Arc;
+
+/// Shortest point move, s (keeps tiny moves gentle).
+const MIN_MOVE_DURATION: f64 = 0.2;
+/// Mode changes one step may pass through (the longest chain is planning -> execute ->
+/// lift, or move done -> next move: well below this).
+const MAX_HANDOVERS: usize = 8;
+
+/// What a mode's step function decided.
+enum Next {
+    /// The mode changed: step the new mode in the same tick.
+    Again,
+    /// This tick's output.
+    Out(ExecutorOutput),
+}
 
 /// What the executor reports (copied into [`ControllerStatus`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -59,8 +77,11 @@ pub struct Executor {
 impl Executor {
     /// An executor that plans through `handoff` (served by a [`super::PlanWorker`]).
     pub fn new(params: ExecutorParams, period_s: f64, handoff: Arc<PlanHandoff>) -> Self {
+        let region = params.bowl_region;
         let limits = CommandLimits {
             max_age_ns: params.command_max_age.as_nanos().min(u64::MAX as u128) as u64,
+            bowl_region: [region.min[0], region.min[1], region.max[0], region.max[1]],
+            bowl_plane: [region.z, region.z_tolerance],
             ..CommandLimits::default()
         };
         Executor {
@@ -130,155 +151,189 @@ impl Executor {
         self.motion_t += self.period_s;
         self.accept(now_ns, command);
         let t = self.motion_t;
-        loop {
-            match self.mode {
-                Mode::Start => {
-                    self.target = state.actual_q;
-                    let motion = PointMove::new(
-                        state.actual_q,
-                        self.params.observation_q,
-                        self.params.move_velocity,
-                        self.params.move_acceleration,
-                    );
-                    self.mode = Mode::ToObservation { motion, t0: t };
-                }
-                Mode::ToObservation { motion, t0 } => {
-                    if motion.done(t - t0) {
-                        self.target = motion.to;
-                        self.mode = Mode::Wait { done: false };
-                        continue;
-                    }
-                    self.target = motion.at(t - t0);
-                    return ExecutorOutput::Servo(self.target);
-                }
-                Mode::Wait { done } => {
-                    // An abandoned plan (timed out) may still come back: drop it.
-                    let _ = self.handoff.take_outcome();
-                    self.report.vision_stale = self.last_message_ns.is_some_and(|m| {
-                        now_ns.saturating_sub(m) > self.params.vision_stale_after.as_nanos() as u64
-                    });
-                    let Some(cmd) = self.pending else {
-                        let _ = done;
-                        return ExecutorOutput::Hold(self.target);
-                    };
-                    if cmd.kind == CommandKind::BowlDone {
-                        self.pending = None;
-                        self.report.last_finished = cmd.sequence;
-                        self.mode = Mode::Wait { done: true };
-                        return ExecutorOutput::Hold(self.target);
-                    }
-                    let request = PlanRequest {
-                        sequence: cmd.sequence,
-                        kind: cmd.kind,
-                        params: cmd.params,
-                        start_q: self.target,
-                        slot: self.next_slot,
-                    };
-                    if self.handoff.request(request) {
-                        self.pending = None;
-                        self.next_slot = self.next_slot.other();
-                        self.report.executing = cmd.sequence;
-                        self.mode = Mode::Planning {
-                            sequence: cmd.sequence,
-                            since_ns: now_ns,
-                        };
-                    }
-                    return ExecutorOutput::Hold(self.target);
-                }
+        // A mode that ends this tick hands over to the next one in the same tick.
+        for _ in 0..MAX_HANDOVERS {
+            let next = match self.mode {
+                Mode::Start => self.start(state, t),
+                Mode::ToObservation { motion, t0 } => self.moving_to_observation(motion, t - t0),
+                Mode::Wait { .. } => self.wait(now_ns),
                 Mode::Planning { sequence, since_ns } => {
-                    match self.handoff.take_outcome() {
-                        Some(o) if o.sequence == sequence => match o.ready {
-                            Some(ready) => {
-                                self.mode = Mode::Execute {
-                                    sequence,
-                                    slot: o.slot,
-                                    ready,
-                                    t0: t,
-                                };
-                                continue;
-                            }
-                            None => self.refuse(sequence, CommandRefusal::PlanFailed),
-                        },
-                        Some(_) => {}
-                        None => {
-                            let waited = now_ns.saturating_sub(since_ns);
-                            if waited > self.params.plan_timeout.as_nanos() as u64 {
-                                self.refuse(sequence, CommandRefusal::PlanFailed);
-                            }
-                        }
-                    }
-                    return ExecutorOutput::Hold(self.target);
+                    self.planning(sequence, since_ns, now_ns, t)
                 }
                 Mode::Execute {
                     sequence,
                     slot,
                     ready,
                     t0,
-                } => {
-                    let te = t - t0;
-                    if te >= ready.duration {
-                        self.target = ready.end_q;
-                        self.start_move(sequence, ControllerState::Lift, ready.lift_q, t);
-                        continue;
-                    }
-                    // SAFETY: the executor owns `slot`: it took the outcome that named it
-                    // (phase back to Idle) and requests only ever name the other buffer
-                    // while this one executes (`next_slot` alternates); the reference does
-                    // not outlive this statement.
-                    let sample = unsafe { self.handoff.trajectory(slot) }.sample(te);
-                    self.target = sample.q;
-                    return ExecutorOutput::Servo(self.target);
-                }
+                } => self.execute(sequence, slot, ready, t - t0, t),
                 Mode::Move {
                     sequence,
                     stage,
                     motion,
                     t0,
-                } => {
-                    if !motion.done(t - t0) {
-                        self.target = motion.at(t - t0);
-                        return ExecutorOutput::Servo(self.target);
-                    }
-                    self.target = motion.to;
-                    match stage {
-                        ControllerState::Lift => {
-                            let to = self.params.transfer_q;
-                            self.start_move(sequence, ControllerState::MoveToTransfer, to, t);
-                        }
-                        ControllerState::MoveToTransfer => {
-                            let hold = self.params.transfer_hold.as_secs_f64();
-                            self.mode = Mode::Transfer {
-                                sequence,
-                                until: t + hold,
-                            };
-                        }
-                        _ => {
-                            self.report.last_finished = sequence;
-                            self.report.executing = 0;
-                            self.report.scoops += 1;
-                            self.mode = Mode::Wait { done: false };
-                        }
-                    }
-                }
-                Mode::Transfer { sequence, until } => {
-                    if t < until {
-                        return ExecutorOutput::Hold(self.target);
-                    }
-                    let to = self.params.observation_q;
-                    self.start_move(sequence, ControllerState::Return, to, t);
-                }
-                Mode::Stopped => return ExecutorOutput::Stop,
+                } => self.moving(sequence, stage, motion, t - t0, t),
+                Mode::Transfer { sequence, until } => self.transfer(sequence, until, t),
+                Mode::Stopped => Next::Out(ExecutorOutput::Stop),
+            };
+            if let Next::Out(out) = next {
+                return out;
             }
         }
+        ExecutorOutput::Hold(self.target)
+    }
+
+    /// Before the first step: move from where the arm is to the observation pose.
+    fn start(&mut self, state: &RobotState, t: f64) -> Next {
+        self.target = state.actual_q;
+        let motion = self.point_move(state.actual_q, self.params.observation_q);
+        self.mode = Mode::ToObservation { motion, t0: t };
+        Next::Again
+    }
+
+    /// Moving to the observation pose; `te` is the time into the move.
+    fn moving_to_observation(&mut self, motion: MinJerkMove, te: f64) -> Next {
+        if motion.done(te) {
+            self.target = motion.to;
+            self.mode = Mode::Wait { done: false };
+            return Next::Again;
+        }
+        self.target = motion.at(te);
+        Next::Out(ExecutorOutput::Servo(self.target))
+    }
+
+    /// Holding at the observation pose: a pending command goes to the planner.
+    fn wait(&mut self, now_ns: u64) -> Next {
+        // An abandoned plan (timed out) may still come back: drop it.
+        let _ = self.handoff.take_outcome();
+        self.report.vision_stale = self.last_message_ns.is_some_and(|m| {
+            now_ns.saturating_sub(m) > self.params.vision_stale_after.as_nanos() as u64
+        });
+        let hold = Next::Out(ExecutorOutput::Hold(self.target));
+        let Some(cmd) = self.pending else {
+            return hold;
+        };
+        if cmd.kind == CommandKind::BowlDone {
+            self.pending = None;
+            self.report.last_finished = cmd.sequence;
+            self.mode = Mode::Wait { done: true };
+            return hold;
+        }
+        let request = PlanRequest {
+            sequence: cmd.sequence,
+            kind: cmd.kind,
+            params: cmd.params,
+            bowl: cmd.bowl,
+            start_q: self.target,
+            slot: self.next_slot,
+        };
+        if self.handoff.request(request) {
+            self.pending = None;
+            self.next_slot = self.next_slot.other();
+            self.report.executing = cmd.sequence;
+            self.mode = Mode::Planning {
+                sequence: cmd.sequence,
+                since_ns: now_ns,
+            };
+        }
+        hold
+    }
+
+    /// Holding while the worker plans `sequence` (requested at `since_ns`).
+    fn planning(&mut self, sequence: u64, since_ns: u64, now_ns: u64, t: f64) -> Next {
+        match self.handoff.take_outcome() {
+            Some(o) if o.sequence == sequence => match o.ready {
+                Some(ready) => {
+                    self.mode = Mode::Execute {
+                        sequence,
+                        slot: o.slot,
+                        ready,
+                        t0: t,
+                    };
+                    return Next::Again;
+                }
+                None => self.refuse(sequence, CommandRefusal::PlanFailed),
+            },
+            Some(_) => {}
+            None => {
+                let waited = now_ns.saturating_sub(since_ns);
+                if waited > self.params.plan_timeout.as_nanos() as u64 {
+                    self.refuse(sequence, CommandRefusal::PlanFailed);
+                }
+            }
+        }
+        Next::Out(ExecutorOutput::Hold(self.target))
+    }
+
+    /// Sampling the planned trajectory in `slot`; `te` is the time into it.
+    fn execute(&mut self, sequence: u64, slot: Slot, ready: PlanReady, te: f64, t: f64) -> Next {
+        if te >= ready.duration {
+            self.target = ready.end_q;
+            self.start_move(sequence, ControllerState::Lift, ready.lift_q, t);
+            return Next::Again;
+        }
+        // SAFETY: the executor owns `slot`: it took the outcome that named it (phase back to
+        // Idle) and requests only ever name the other buffer while this one executes
+        // (`next_slot` alternates); the reference does not outlive this statement.
+        let sample = unsafe { self.handoff.trajectory(slot) }.sample(te);
+        self.target = sample.q;
+        Next::Out(ExecutorOutput::Servo(self.target))
+    }
+
+    /// Lifting, moving to the bite-transfer pose, or returning (`stage`); `te` into the move.
+    fn moving(
+        &mut self,
+        sequence: u64,
+        stage: ControllerState,
+        motion: MinJerkMove,
+        te: f64,
+        t: f64,
+    ) -> Next {
+        if !motion.done(te) {
+            self.target = motion.at(te);
+            return Next::Out(ExecutorOutput::Servo(self.target));
+        }
+        self.target = motion.to;
+        match stage {
+            ControllerState::Lift => {
+                let to = self.params.transfer_q;
+                self.start_move(sequence, ControllerState::MoveToTransfer, to, t);
+            }
+            ControllerState::MoveToTransfer => {
+                let hold = self.params.transfer_hold.as_secs_f64();
+                self.mode = Mode::Transfer {
+                    sequence,
+                    until: t + hold,
+                };
+            }
+            _ => {
+                self.report.last_finished = sequence;
+                self.report.executing = 0;
+                self.report.scoops += 1;
+                self.mode = Mode::Wait { done: false };
+            }
+        }
+        Next::Again
+    }
+
+    /// Holding at the bite-transfer pose until `until`, then returning.
+    fn transfer(&mut self, sequence: u64, until: f64, t: f64) -> Next {
+        if t < until {
+            return Next::Out(ExecutorOutput::Hold(self.target));
+        }
+        let to = self.params.observation_q;
+        self.start_move(sequence, ControllerState::Return, to, t);
+        Next::Again
+    }
+
+    /// A point move from `from` to `to` within the configured move limits.
+    fn point_move(&self, from: [f64; 6], to: [f64; 6]) -> MinJerkMove {
+        let v = [self.params.move_velocity; 6];
+        let a = [self.params.move_acceleration; 6];
+        MinJerkMove::new(from, to, &v, &a, MIN_MOVE_DURATION)
     }
 
     fn start_move(&mut self, sequence: u64, stage: ControllerState, to: [f64; 6], t: f64) {
-        let motion = PointMove::new(
-            self.target,
-            to,
-            self.params.move_velocity,
-            self.params.move_acceleration,
-        );
+        let motion = self.point_move(self.target, to);
         self.mode = Mode::Move {
             sequence,
             stage,

@@ -5,7 +5,6 @@
 //!   move to the bite-transfer pose, hold, return, report done;
 //! - [`mode`]: its modes;
 //! - [`output`]: [`ExecutorOutput`] (servo target, hold, stop);
-//! - [`point_move`]: minimum-jerk joint moves;
 //! - [`handoff`]: [`PlanHandoff`], the wait-free request/outcome exchange and the two
 //!   preallocated trajectory buffers;
 //! - [`worker`]: [`PlanWorker`], the planner thread's side.
@@ -18,12 +17,10 @@ pub mod handoff;
 pub mod machine;
 pub mod mode;
 pub mod output;
-pub mod point_move;
 pub mod worker;
 
 pub use handoff::{PlanHandoff, Slot};
 pub use machine::{Executor, ExecutorReport};
 pub use mode::Mode;
 pub use output::ExecutorOutput;
-pub use point_move::PointMove;
 pub use worker::PlanWorker;

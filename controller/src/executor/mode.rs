@@ -1,7 +1,7 @@
 //! The executor's modes and the data each carries.
 
 use super::handoff::{PlanReady, Slot};
-use super::point_move::PointMove;
+use lava_bc::min_jerk::MinJerkMove;
 use lava_msg::ControllerState;
 
 /// Where the executor is in the feeding cycle. Times are motion-clock seconds.
@@ -12,7 +12,7 @@ pub enum Mode {
     /// Moving to the observation pose.
     ToObservation {
         /// The move.
-        motion: PointMove,
+        motion: MinJerkMove,
         /// Motion time it started.
         t0: f64,
     },
@@ -46,7 +46,7 @@ pub enum Mode {
         /// Which leg of the cycle.
         stage: ControllerState,
         /// The move.
-        motion: PointMove,
+        motion: MinJerkMove,
         /// Motion time it started.
         t0: f64,
     },

@@ -6,7 +6,7 @@
 //! `ready: None`; the worker never touches a buffer it was not handed.
 
 use super::handoff::{PlanHandoff, PlanReady, PlanRequest};
-use lava_bc::{PlannedTrajectory, Planner, Primitive};
+use lava_bc::{BowlPose, PlannedTrajectory, Planner, Primitive};
 use lava_kinematics::Ur5e;
 use lava_msg::CommandKind;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -56,9 +56,21 @@ impl PlanWorker {
                 push_distance: c,
             },
             CommandKind::DirectScoop => Primitive::DirectScoop { depth: a },
+            CommandKind::FixedScoop => Primitive::FixedScoop,
             CommandKind::BowlDone => return None,
         };
-        let summary = match self.planner.plan_into(&primitive, &req.start_q, buffer) {
+        let bowl = req
+            .bowl
+            .map_or(self.planner.config().bowl_pose, |[x, y, z, yaw]| BowlPose {
+                x,
+                y,
+                z,
+                yaw,
+            });
+        let summary = match self
+            .planner
+            .plan_into_bowl(&primitive, &bowl, &req.start_q, buffer)
+        {
             Ok(s) => s,
             Err(e) => {
                 tracing::warn!(sequence = req.sequence, "plan refused: {e}");
@@ -78,6 +90,7 @@ impl PlanWorker {
         tracing::info!(
             sequence = req.sequence,
             duration = summary.duration,
+            bowl = ?[bowl.x, bowl.y, bowl.z, bowl.yaw],
             "planned {primitive:?}"
         );
         Some(PlanReady {

@@ -1,5 +1,9 @@
-//! Errors of the robot link (RTDE client, dashboard, control program upload).
+//! Errors of the robot link (RTDE client, dashboard, control program upload): [`LinkError`]
+//! for set-up and shut-down; the hot path's small `Copy` errors ([`PollError`],
+//! [`SendError`], [`StaleState`]) convert into it.
 
+use crate::link::rtde_client::{PollError, SendError, StaleState};
+use lava_rtde::client_session::SessionError;
 use lava_rtde::{DecodeError, EncodeError, RecipeError};
 use std::io;
 use std::time::Duration;
@@ -84,4 +88,78 @@ pub enum LinkError {
         /// The limit.
         limit: Duration,
     },
+    /// The socket did not take a package when it was sent.
+    #[error("the RTDE socket did not take a package ({pending} bytes waiting)")]
+    SendStalled {
+        /// Bytes still waiting.
+        pending: usize,
+    },
+}
+
+const RTDE: &str = "RTDE";
+
+impl From<SessionError> for LinkError {
+    fn from(e: SessionError) -> Self {
+        match e {
+            SessionError::Malformed(d) => LinkError::Malformed(d),
+            SessionError::Timeout {
+                waiting_for,
+                timeout_ms,
+            } => LinkError::Timeout {
+                waiting_for,
+                timeout: Duration::from_millis(timeout_ms),
+            },
+            SessionError::Refused(what) => LinkError::Refused(what),
+            SessionError::Recipe(r) => LinkError::Recipe(r),
+            SessionError::RobotMessage {
+                source_name,
+                message,
+            } => LinkError::RobotMessage {
+                source_name,
+                message,
+            },
+            SessionError::UnexpectedReply { request, got } => LinkError::UnexpectedReply {
+                request,
+                got: format!("{got:?}"),
+            },
+            SessionError::Encode { source, .. } => LinkError::Encode(source),
+        }
+    }
+}
+
+impl From<PollError> for LinkError {
+    fn from(e: PollError) -> Self {
+        match e {
+            PollError::Closed => LinkError::Closed { what: RTDE },
+            PollError::Io(kind) => LinkError::Io {
+                what: RTDE,
+                source: kind.into(),
+            },
+            PollError::Malformed(d) => LinkError::Malformed(d),
+        }
+    }
+}
+
+impl From<SendError> for LinkError {
+    fn from(e: SendError) -> Self {
+        match e {
+            SendError::Stalled { pending } => LinkError::SendStalled { pending },
+            SendError::Closed => LinkError::Closed { what: RTDE },
+            SendError::Io(kind) => LinkError::Io {
+                what: RTDE,
+                source: kind.into(),
+            },
+            SendError::Encode(x) => LinkError::Encode(x),
+            SendError::NotRunning => LinkError::Refused("a package before synchronisation started"),
+        }
+    }
+}
+
+impl From<StaleState> for LinkError {
+    fn from(e: StaleState) -> Self {
+        LinkError::Stale {
+            age: e.age,
+            limit: e.limit,
+        }
+    }
 }

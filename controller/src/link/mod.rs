@@ -1,9 +1,10 @@
 //! The robot link: everything the controller says to a UR controller (or `lava-sim`).
 //!
-//! - [`rtde_client`]: the RTDE client (set-up, non-blocking state reads, servo writes);
+//! - [`rtde_client`]: the RTDE client, socket glue over `lava_rtde::ClientSession` (set-up,
+//!   non-blocking state reads, servo writes that never wait);
 //! - [`dashboard`]: the dashboard client (port 29999);
 //! - [`control_program`]: the URScript control program template and its upload;
-//! - [`servo`]: the servo input recipe and command packing;
+//! - [`servo`]: the servo command and input recipe (the shared register protocol's);
 //! - [`state`]: the robot state and its output recipe;
 //! - [`tcp`]: opening the TCP connections;
 //! - [`error`]: the link's error type, [`LinkError`].
@@ -21,11 +22,14 @@ pub mod tcp;
 
 pub use dashboard::Dashboard;
 pub use error::LinkError;
-pub use rtde_client::{PollReport, RtdeClient};
+pub use rtde_client::{PollError, PollReport, RtdeClient, SendError, StaleState};
 pub use servo::ServoCommand;
 pub use state::RobotState;
 
 use lava_config::ControllerConfig;
+use lava_rtde::register_protocol as protocol;
+use lava_rtde::robot_modes::RUNTIME_PLAYING;
+use protocol::cmd;
 use std::net::SocketAddr;
 use std::time::Duration;
 
@@ -51,19 +55,19 @@ impl RobotLink {
         rtde.set_stop_deceleration(cfg.servo.stop_deceleration);
         let mut dashboard = Dashboard::connect(addr(r.dashboard_port), r.timeout)?;
         rtde.wait_for(r.timeout, "first state package", None, |_| true)?;
-        if rtde.state().runtime_state == state::RUNTIME_PLAYING {
+        if rtde.state().runtime_state == RUNTIME_PLAYING {
             tracing::warn!("a program is already running on the robot: stopping it");
             dashboard.command("stop")?;
             rtde.wait_for(r.timeout, "program to stop", None, |s| {
-                s.runtime_state != state::RUNTIME_PLAYING
+                s.runtime_state != RUNTIME_PLAYING
             })?;
         }
-        rtde.send_command(servo::command::NONE, 0.0)?;
+        rtde.send_command(cmd::NONE, 0.0)?;
         let script = control_program::render(&cfg.servo);
         let mut upload = control_program::upload(addr(r.script_port), &script, r.timeout)?;
-        let none = Some(servo::command::NONE);
+        let none = Some(cmd::NONE);
         let started = rtde.wait_for(PROGRAM_START_TIMEOUT, "control program ready", none, |s| {
-            s.runtime_state == state::RUNTIME_PLAYING && s.program_state == 1
+            s.runtime_state == RUNTIME_PLAYING && s.program_state == protocol::state::READY
         });
         match started {
             Ok(()) => Ok(RobotLink { rtde, dashboard }),
@@ -83,17 +87,17 @@ impl RobotLink {
 
     /// Stops the control program: servo stop, then stop script; waits until it has ended.
     pub fn close(mut self, timeout: Duration) -> Result<(), LinkError> {
-        use servo::command::{NONE, SERVO_STOP, STOP_SCRIPT};
+        use cmd::{NONE, SERVO_STOP, STOP_SCRIPT};
         self.rtde
             .wait_for(timeout, "servo stop done", Some(SERVO_STOP), |s| {
-                s.program_state == 2 || !s.is_operational()
+                s.program_state == protocol::state::DONE || !s.is_operational()
             })?;
         self.rtde.wait_for(timeout, "clear", Some(NONE), |s| {
-            s.program_state == 1 || !s.is_operational()
+            s.program_state == protocol::state::READY || !s.is_operational()
         })?;
         self.rtde
             .wait_for(timeout, "program end", Some(STOP_SCRIPT), |s| {
-                s.runtime_state != state::RUNTIME_PLAYING
+                s.runtime_state != RUNTIME_PLAYING
             })
     }
 }

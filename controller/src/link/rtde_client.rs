@@ -1,28 +1,39 @@
-//! LAVA's RTDE client: blocking set-up, then non-blocking state reads and servo writes.
+//! LAVA's RTDE client: socket glue over the sans-IO [`ClientSession`].
 //!
-//! Set-up ([`RtdeClient::connect`]) negotiates protocol v2 (falling back to v1), reads the
-//! controller version, sets up the [`STATE_VARIABLES`] output recipe at the controller's rate
-//! and the servo input recipe, and starts synchronisation. After that the socket is
-//! non-blocking: [`RtdeClient::poll`] drains what arrived and keeps the newest state, and
-//! [`RtdeClient::send_servo`] writes one package. Both work in buffers allocated at set-up and
-//! make no system call besides the socket's `recv` and `send`.
+//! Set-up ([`RtdeClient::connect`], or [`RtdeClient::over`] on any non-blocking
+//! `Read + Write` stream, such as a test's in-memory pipe) drives the session's handshake:
+//! protocol v2 (falling back to v1), controller version, the [`STATE_VARIABLES`] output recipe
+//! at the controller's rate, the servo input recipe, start. After that the hot path:
+//! [`RtdeClient::poll`] drains what arrived (a bounded number of reads) and decodes the
+//! newest state; [`RtdeClient::send_servo`] writes one package. Neither spins, sleeps nor
+//! allocates; both return small `Copy` errors ([`PollError`], [`SendError`]).
 //!
-//! Invariant: after `connect` returns, the output recipe matches [`STATE_VARIABLES`] exactly
-//! and the servo recipe is ur_rtde's servoJ layout; a closed or reset connection is reported as
-//! [`LinkError::Closed`] or [`LinkError::Io`], never as a hang.
+//! Invariants: after set-up the output recipe matches [`STATE_VARIABLES`] exactly and the
+//! servo recipe is the register protocol's; a package the socket cannot take within the call
+//! is a counted [`SendError::Stalled`], never a wait (its unsent rest goes out first on the
+//! next call); a malformed package from the robot is [`PollError::Malformed`], a closed or
+//! reset connection [`PollError::Closed`] / [`PollError::Io`], never a hang.
 
 use crate::link::error::LinkError;
-use crate::link::servo::{self, ServoCommand, SERVO_VARIABLES};
+use crate::link::servo::{ServoCommand, SERVO_VARIABLES};
 use crate::link::state::{RobotState, STATE_VARIABLES};
+use lava_msg::clock::now_ns;
+use lava_rtde::client_session::SendError as SessionSendError;
 use lava_rtde::{
-    ClientMessage, ControllerVersion, MessageLevel, PackageType, ProtocolVersion, Recipe,
-    ServerMessage, StreamBuffer, DEFAULT_MAX_PACKAGE,
+    ClientSession, ControllerVersion, DecodeError, EncodeError, ProtocolVersion, Recipe,
+    SessionConfig, SessionEvent, Value,
 };
 use std::io::{ErrorKind, Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::time::{Duration, Instant};
 
 const WHAT: &str = "RTDE";
+/// Reads one poll makes at most (64 KiB at the buffer's size): a flood cannot hold the tick.
+const READS_PER_POLL: usize = 16;
+/// Writes one send makes at most (each takes what the socket has room for).
+const WRITES_PER_SEND: usize = 4;
+/// The receive buffer.
+const RX_BYTES: usize = 4096;
 
 /// What [`RtdeClient::poll`] found.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -33,65 +44,115 @@ pub struct PollReport {
     pub messages: u32,
 }
 
-/// A connected, started RTDE client.
+/// Why [`RtdeClient::poll`] failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum PollError {
+    /// The robot closed the connection.
+    #[error("the robot closed the RTDE connection")]
+    Closed,
+    /// A read failed (connection reset, ...).
+    #[error("RTDE connection lost: {0:?}")]
+    Io(ErrorKind),
+    /// The robot sent bytes that are not RTDE (the stream cannot be trusted after this).
+    #[error("malformed package from the robot: {0}")]
+    Malformed(DecodeError),
+}
+
+/// Why [`RtdeClient::send_servo`] or [`RtdeClient::send_command`] did not send.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum SendError {
+    /// The socket did not take the package within the call.
+    #[error("the RTDE socket did not take the package ({pending} bytes still waiting)")]
+    Stalled {
+        /// Bytes of the package still waiting.
+        pending: usize,
+    },
+    /// The robot closed the connection.
+    #[error("the robot closed the RTDE connection")]
+    Closed,
+    /// A write failed.
+    #[error("RTDE connection lost: {0:?}")]
+    Io(ErrorKind),
+    /// The package could not be packed (a bug).
+    #[error("cannot pack the servo package: {0}")]
+    Encode(EncodeError),
+    /// Synchronisation is not running.
+    #[error("RTDE synchronisation is not running")]
+    NotRunning,
+}
+
+/// No state package arrived for too long.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("robot state is stale: no data package for {age:?} (limit {limit:?})")]
+pub struct StaleState {
+    /// Time since the last package.
+    pub age: Duration,
+    /// The limit.
+    pub limit: Duration,
+}
+
+/// A connected, started RTDE client over a stream `S` (a TCP socket by default).
 #[derive(Debug)]
-pub struct RtdeClient {
-    stream: TcpStream,
-    version: ProtocolVersion,
+pub struct RtdeClient<S = TcpStream> {
+    stream: S,
+    session: ClientSession,
     controller: ControllerVersion,
-    output: Recipe,
-    servo: Recipe,
-    rx: StreamBuffer,
-    tx: [u8; 256],
     state: RobotState,
     fresh: bool,
     last_data: Instant,
     packages: u64,
-    last_error_text: [u8; 255],
-    last_error_len: usize,
+    send_stalls: u64,
     stop_deceleration: f64,
+    rx: Box<[u8]>,
 }
 
-impl RtdeClient {
+impl RtdeClient<TcpStream> {
     /// Connects and sets everything up; `frequency` is the output rate (500 on e-Series).
     pub fn connect(
         addr: SocketAddr,
         timeout: Duration,
         frequency: f64,
     ) -> Result<RtdeClient, LinkError> {
-        let mut setup = Setup::open(addr, timeout)?;
-        let controller = setup.controller_version()?;
-        let output = setup.outputs(frequency)?;
-        let servo = setup.inputs(SERVO_VARIABLES)?;
-        setup.start()?;
-        let Setup {
-            stream,
-            rx,
-            version,
-            ..
-        } = setup;
+        let stream = super::tcp::connect(addr, timeout, WHAT)?;
         stream.set_nonblocking(true).map_err(io_err)?;
+        RtdeClient::over(stream, timeout, frequency)
+    }
+}
+
+impl<S: Read + Write> RtdeClient<S> {
+    /// Sets up over an open, non-blocking stream (each handshake step within `timeout`).
+    pub fn over(mut stream: S, timeout: Duration, frequency: f64) -> Result<Self, LinkError> {
+        let cfg = SessionConfig {
+            outputs: STATE_VARIABLES.join(","),
+            frequency,
+            inputs: vec![SERVO_VARIABLES.to_owned()],
+            step_timeout_ns: duration_ns(timeout),
+            start: true,
+        };
+        let session = handshake(&mut stream, cfg)?;
+        let controller = session.controller().unwrap_or(ControllerVersion {
+            major: 0,
+            minor: 0,
+            bugfix: 0,
+            build: 0,
+        });
         Ok(RtdeClient {
             stream,
-            version,
+            session,
             controller,
-            output,
-            servo,
-            rx,
-            tx: [0; 256],
             state: RobotState::default(),
             fresh: false,
             last_data: Instant::now(),
             packages: 0,
-            last_error_text: [0; 255],
-            last_error_len: 0,
+            send_stalls: 0,
             stop_deceleration: 4.0,
+            rx: vec![0; RX_BYTES].into_boxed_slice(),
         })
     }
 
     /// The negotiated protocol version.
     pub fn version(&self) -> ProtocolVersion {
-        self.version
+        self.session.version()
     }
     /// The controller version.
     pub fn controller(&self) -> ControllerVersion {
@@ -109,81 +170,66 @@ impl RtdeClient {
     pub fn packages(&self) -> u64 {
         self.packages
     }
+    /// Sends the socket did not take in time, since connect.
+    pub fn send_stalls(&self) -> u64 {
+        self.send_stalls
+    }
     /// When the newest state package arrived.
     pub fn last_data(&self) -> Instant {
         self.last_data
     }
-    /// The newest error text message from the robot (empty if none).
-    pub fn last_error_text(&self) -> &str {
-        let bytes = self
-            .last_error_text
-            .get(..self.last_error_len)
-            .unwrap_or_default();
-        std::str::from_utf8(bytes).unwrap_or("")
-    }
 
-    /// Drains everything received, keeping the newest state. Does not block.
-    pub fn poll(&mut self) -> Result<PollReport, LinkError> {
+    /// Drains what arrived, keeping the newest state. Does not block.
+    pub fn poll(&mut self) -> Result<PollReport, PollError> {
+        let now = now_ns();
         let mut report = PollReport::default();
-        loop {
-            let spare = self.rx.spare();
-            if spare.is_empty() {
-                break;
-            }
-            match self.stream.read(spare) {
-                Ok(0) => return Err(LinkError::Closed { what: WHAT }),
-                Ok(n) => self.rx.commit(n),
+        for _ in 0..READS_PER_POLL {
+            match self.stream.read(&mut self.rx) {
+                Ok(0) => return Err(PollError::Closed),
+                Ok(n) => {
+                    let bytes = self.rx.get(..n).unwrap_or_default();
+                    let got = self
+                        .session
+                        .handle_bytes(now, bytes)
+                        .map_err(PollError::Malformed)?;
+                    report.packages = report.packages.saturating_add(got.packages);
+                    report.messages = report.messages.saturating_add(got.messages);
+                }
                 Err(e) if e.kind() == ErrorKind::WouldBlock => break,
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}
-                Err(source) => return Err(LinkError::Io { what: WHAT, source }),
+                Err(e) => return Err(PollError::Io(e.kind())),
             }
         }
-        while let Some(frame) = self.rx.peek()? {
-            let len = frame.len;
-            match ServerMessage::decode(frame.kind, frame.payload, self.version)? {
-                ServerMessage::Data { payload, .. } => {
-                    self.state.decode(&self.output, payload)?;
-                    report.packages += 1;
-                }
-                ServerMessage::Text(t) => {
-                    report.messages += 1;
-                    if matches!(t.level, MessageLevel::Error | MessageLevel::Exception) {
-                        let n = t.message.len().min(self.last_error_text.len());
-                        if let (Some(dst), Some(src)) = (
-                            self.last_error_text.get_mut(..n),
-                            t.message.as_bytes().get(..n),
-                        ) {
-                            dst.copy_from_slice(src);
-                            self.last_error_len = n;
-                        }
-                    }
-                }
-                _ => {}
-            }
-            self.rx.consume(len);
-        }
+        // Running, the session only reports state (read below); nothing else waits.
+        while self.session.poll_event().is_some() {}
         if report.packages > 0 {
+            if let (Some(recipe), Some(payload)) =
+                (self.session.output_recipe(), self.session.state_payload())
+            {
+                self.state
+                    .decode(recipe, payload)
+                    .map_err(PollError::Malformed)?;
+            }
             self.fresh = true;
             self.last_data = Instant::now();
-            self.packages += u64::from(report.packages);
+            self.packages = self.packages.saturating_add(u64::from(report.packages));
         }
         Ok(report)
     }
 
     /// Fails when no state package arrived within `limit`.
-    pub fn check_fresh(&self, now: Instant, limit: Duration) -> Result<(), LinkError> {
+    pub fn check_fresh(&self, now: Instant, limit: Duration) -> Result<(), StaleState> {
         let age = now.saturating_duration_since(self.last_data);
         if age > limit {
-            Err(LinkError::Stale { age, limit })
+            Err(StaleState { age, limit })
         } else {
             Ok(())
         }
     }
 
     /// Sends one servoj command.
-    pub fn send_servo(&mut self, cmd: &ServoCommand) -> Result<(), LinkError> {
-        let n = servo::encode_servo(&self.servo, cmd, &mut self.tx)?;
-        self.send(n)
+    pub fn send_servo(&mut self, cmd: &ServoCommand) -> Result<(), SendError> {
+        self.send_values(&cmd.to_values())
     }
 
     /// Sets the deceleration sent with stop commands, rad/s^2.
@@ -191,31 +237,56 @@ impl RtdeClient {
         self.stop_deceleration = deceleration;
     }
 
-    /// Sends a bare command (clear, servo stop, stop script).
-    pub fn send_command(&mut self, code: i32, deceleration: f64) -> Result<(), LinkError> {
-        let n = servo::encode_command(&self.servo, code, deceleration, &mut self.tx)?;
-        self.send(n)
+    /// Sends a bare command (clear, servo stop, stop script) with its argument.
+    pub fn send_command(&mut self, code: i32, argument: f64) -> Result<(), SendError> {
+        self.send_values(&lava_rtde::register_protocol::command_values(
+            code, argument,
+        ))
     }
 
-    fn send(&mut self, n: usize) -> Result<(), LinkError> {
-        let bytes = self.tx.get(..n).unwrap_or_default();
-        let mut sent = 0;
-        let deadline = Instant::now() + Duration::from_millis(20);
-        while sent < bytes.len() {
-            match self.stream.write(bytes.get(sent..).unwrap_or_default()) {
-                Ok(0) => return Err(LinkError::Closed { what: WHAT }),
-                Ok(k) => sent += k,
-                Err(e) if e.kind() == ErrorKind::WouldBlock && Instant::now() < deadline => {}
+    fn send_values(&mut self, values: &[Value]) -> Result<(), SendError> {
+        self.flush()?;
+        match self.session.send_input(0, values) {
+            Ok(()) => {}
+            Err(SessionSendError::Backlog { pending }) => return Err(self.stalled(pending)),
+            Err(SessionSendError::Encode(e)) => return Err(SendError::Encode(e)),
+            Err(SessionSendError::NotRunning | SessionSendError::NoSuchInput(_)) => {
+                return Err(SendError::NotRunning)
+            }
+        }
+        self.flush()?;
+        match self.session.transmit().len() {
+            0 => Ok(()),
+            pending => Err(self.stalled(pending)),
+        }
+    }
+
+    fn stalled(&mut self, pending: usize) -> SendError {
+        self.send_stalls = self.send_stalls.saturating_add(1);
+        SendError::Stalled { pending }
+    }
+
+    /// Writes what the session has waiting, as far as the socket takes it now.
+    fn flush(&mut self) -> Result<(), SendError> {
+        for _ in 0..WRITES_PER_SEND {
+            let pending = self.session.transmit();
+            if pending.is_empty() {
+                return Ok(());
+            }
+            match self.stream.write(pending) {
+                Ok(0) => return Err(SendError::Closed),
+                Ok(n) => self.session.transmitted(n),
+                Err(e) if e.kind() == ErrorKind::WouldBlock => return Ok(()),
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}
-                Err(source) => return Err(LinkError::Io { what: WHAT, source }),
+                Err(e) => return Err(SendError::Io(e.kind())),
             }
         }
         Ok(())
     }
 
-    /// Waits (polling) until `ready` holds for the newest state, or `timeout` passes. With
-    /// `keep_sending`, that command is re-sent every millisecond meanwhile, so the control
-    /// program's watchdog stays fed.
+    /// Waits (polling every millisecond; set-up and shut-down only, never on the tick) until
+    /// `ready` holds for the newest state, or `timeout` passes. With `keep_sending`, that
+    /// command is re-sent each time, so the control program's watchdog stays fed.
     pub fn wait_for(
         &mut self,
         timeout: Duration,
@@ -226,7 +297,10 @@ impl RtdeClient {
         let deadline = Instant::now() + timeout;
         loop {
             if let Some(code) = keep_sending {
-                self.send_command(code, self.stop_deceleration)?;
+                match self.send_command(code, self.stop_deceleration) {
+                    Ok(()) | Err(SendError::Stalled { .. }) => {}
+                    Err(e) => return Err(e.into()),
+                }
             }
             self.poll()?;
             if self.fresh && ready(&self.state) {
@@ -247,167 +321,49 @@ fn io_err(source: std::io::Error) -> LinkError {
     LinkError::Io { what: WHAT, source }
 }
 
-/// The blocking request/reply phase before synchronisation starts.
-struct Setup {
-    stream: TcpStream,
-    rx: StreamBuffer,
-    version: ProtocolVersion,
-    timeout: Duration,
+fn duration_ns(d: Duration) -> u64 {
+    d.as_nanos().min(u128::from(u64::MAX)) as u64
 }
 
-impl Setup {
-    /// Connects and negotiates the protocol version.
-    fn open(addr: SocketAddr, timeout: Duration) -> Result<Setup, LinkError> {
-        let stream = super::tcp::connect(addr, timeout, WHAT)?;
-        stream.set_read_timeout(Some(timeout)).map_err(io_err)?;
-        let mut setup = Setup {
-            stream,
-            rx: StreamBuffer::new(64 * 1024, DEFAULT_MAX_PACKAGE),
-            version: ProtocolVersion::V2,
-            timeout,
-        };
-        setup.negotiate()?;
-        Ok(setup)
-    }
-
-    fn request(&mut self, msg: ClientMessage<'_>) -> Result<(), LinkError> {
-        let mut buf = [0u8; 4096];
-        let n = msg.encode(&mut buf, self.version)?;
-        self.stream
-            .write_all(buf.get(..n).unwrap_or_default())
-            .map_err(io_err)
-    }
-
-    /// Reads until a reply of `kind` arrives; an error text message before it is an error.
-    fn reply<T>(
-        &mut self,
-        kind: PackageType,
-        waiting_for: &'static str,
-        take: impl Fn(ServerMessage<'_>) -> Result<T, LinkError>,
-    ) -> Result<T, LinkError> {
-        let deadline = Instant::now() + self.timeout;
-        loop {
-            if let Some(frame) = self.rx.peek()? {
-                let len = frame.len;
-                let msg = ServerMessage::decode(frame.kind, frame.payload, self.version)?;
-                let result = match msg {
-                    ServerMessage::Text(t)
-                        if matches!(t.level, MessageLevel::Error | MessageLevel::Exception) =>
-                    {
-                        Some(Err(LinkError::RobotMessage {
-                            source_name: t.source.to_owned(),
-                            message: t.message.to_owned(),
-                        }))
-                    }
-                    m if m.kind() == kind => Some(take(m)),
-                    _ => None,
-                };
-                self.rx.consume(len);
-                match result {
-                    Some(r) => return r,
-                    None => continue,
-                }
-            }
-            if Instant::now() > deadline {
-                return Err(LinkError::Timeout {
-                    waiting_for,
-                    timeout: self.timeout,
-                });
-            }
-            let spare = self.rx.spare();
-            match self.stream.read(spare) {
+/// Drives a session's handshake over a non-blocking stream until it started (or, when not
+/// asked to start, is set up).
+fn handshake<S: Read + Write>(
+    stream: &mut S,
+    cfg: SessionConfig,
+) -> Result<ClientSession, LinkError> {
+    let mut session = ClientSession::new(cfg, now_ns());
+    let mut buf = [0u8; RX_BYTES];
+    loop {
+        while !session.transmit().is_empty() {
+            match stream.write(session.transmit()) {
                 Ok(0) => return Err(LinkError::Closed { what: WHAT }),
-                Ok(n) => self.rx.commit(n),
-                Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
-                    return Err(LinkError::Timeout {
-                        waiting_for,
-                        timeout: self.timeout,
-                    })
-                }
+                Ok(n) => session.transmitted(n),
+                Err(e) if e.kind() == ErrorKind::WouldBlock => break,
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}
-                Err(source) => return Err(LinkError::Io { what: WHAT, source }),
+                Err(source) => return Err(io_err(source)),
             }
         }
-    }
-
-    fn negotiate(&mut self) -> Result<(), LinkError> {
-        for version in [ProtocolVersion::V2, ProtocolVersion::V1] {
-            self.request(ClientMessage::RequestProtocolVersion {
-                version: version.number(),
-            })?;
-            let accepted = self.reply(
-                PackageType::RequestProtocolVersion,
-                "protocol version",
-                |m| match m {
-                    ServerMessage::ProtocolVersionAccepted(a) => Ok(a),
-                    other => Err(unexpected("protocol version", &other)),
-                },
-            )?;
-            if accepted {
-                self.version = version;
-                return Ok(());
+        let got = match stream.read(&mut buf) {
+            Ok(0) => return Err(LinkError::Closed { what: WHAT }),
+            Ok(n) => n,
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::Interrupted) => 0,
+            Err(source) => return Err(io_err(source)),
+        };
+        if got > 0 {
+            // A malformed package also queues an error event, which is returned below.
+            let _ = session.handle_bytes(now_ns(), buf.get(..got).unwrap_or_default());
+        }
+        session.handle_timeout(now_ns());
+        while let Some(event) = session.poll_event() {
+            match event {
+                SessionEvent::Started | SessionEvent::SetUp => return Ok(session),
+                SessionEvent::Error(e) => return Err(e.into()),
+                _ => {}
             }
         }
-        Err(LinkError::Refused("protocol versions 2 and 1"))
-    }
-
-    fn controller_version(&mut self) -> Result<ControllerVersion, LinkError> {
-        self.request(ClientMessage::GetUrcontrolVersion)?;
-        self.reply(
-            PackageType::GetUrcontrolVersion,
-            "controller version",
-            |m| match m {
-                ServerMessage::UrcontrolVersion(v) => Ok(v),
-                other => Err(unexpected("controller version", &other)),
-            },
-        )
-    }
-
-    fn outputs(&mut self, frequency: f64) -> Result<Recipe, LinkError> {
-        self.output_recipe(frequency, &STATE_VARIABLES.join(","))
-    }
-
-    /// Sets up an output recipe of `names` (the frequency is dropped under protocol v1).
-    fn output_recipe(&mut self, frequency: f64, names: &str) -> Result<Recipe, LinkError> {
-        let v2 = self.version == ProtocolVersion::V2;
-        self.request(ClientMessage::SetupOutputs {
-            frequency: v2.then_some(frequency),
-            names,
-        })?;
-        let (id, types) = self.reply(PackageType::SetupOutputs, "setup outputs", |m| match m {
-            ServerMessage::SetupOutputs { recipe_id, types } => Ok((recipe_id, types.to_owned())),
-            other => Err(unexpected("setup outputs", &other)),
-        })?;
-        Ok(Recipe::from_reply(id, names, &types)?)
-    }
-
-    fn inputs(&mut self, names: &str) -> Result<Recipe, LinkError> {
-        self.request(ClientMessage::SetupInputs { names })?;
-        let (id, types) = self.reply(PackageType::SetupInputs, "setup inputs", |m| match m {
-            ServerMessage::SetupInputs { recipe_id, types } => Ok((recipe_id, types.to_owned())),
-            other => Err(unexpected("setup inputs", &other)),
-        })?;
-        Ok(Recipe::from_reply(Some(id), names, &types)?)
-    }
-
-    fn start(&mut self) -> Result<(), LinkError> {
-        self.request(ClientMessage::Start)?;
-        let ok = self.reply(PackageType::Start, "start", |m| match m {
-            ServerMessage::Start(ok) => Ok(ok),
-            other => Err(unexpected("start", &other)),
-        })?;
-        if ok {
-            Ok(())
-        } else {
-            Err(LinkError::Refused("start of synchronisation"))
+        if got == 0 {
+            std::thread::sleep(Duration::from_millis(1));
         }
-    }
-}
-
-fn unexpected(request: &'static str, got: &ServerMessage<'_>) -> LinkError {
-    LinkError::UnexpectedReply {
-        request,
-        got: format!("{:?}", got.kind()),
     }
 }
 
@@ -419,6 +375,18 @@ pub fn probe_outputs(
     timeout: Duration,
     names: &str,
 ) -> Result<Recipe, LinkError> {
-    let mut setup = Setup::open(addr, timeout)?;
-    setup.output_recipe(125.0, names)
+    let mut stream = super::tcp::connect(addr, timeout, WHAT)?;
+    stream.set_nonblocking(true).map_err(io_err)?;
+    let cfg = SessionConfig {
+        outputs: names.to_owned(),
+        frequency: 125.0,
+        inputs: Vec::new(),
+        step_timeout_ns: duration_ns(timeout),
+        start: false,
+    };
+    let session = handshake(&mut stream, cfg)?;
+    session
+        .output_recipe()
+        .cloned()
+        .ok_or(LinkError::Refused("setup outputs"))
 }

@@ -1,8 +1,10 @@
 //! The robot state the controller reads, and its decoding from the output recipe.
 //!
 //! [`STATE_VARIABLES`] is the output recipe the client sets up; [`RobotState::decode`] fills a
-//! state from one data package payload in place, with no allocation.
+//! state from one data package payload in place, with no allocation. The mode numbers are
+//! [`lava_rtde::robot_modes`]'.
 
+use lava_rtde::robot_modes::{ROBOT_MODE_RUNNING, RUNTIME_PLAYING, SAFETY_MODE_NORMAL};
 use lava_rtde::{DecodeError, Recipe, Value};
 
 /// The output variables, in recipe order.
@@ -20,15 +22,6 @@ pub const STATE_VARIABLES: [&str; 12] = [
     "output_int_register_0",
     "actual_TCP_pose",
 ];
-
-/// `robot_mode` RUNNING.
-pub const ROBOT_MODE_RUNNING: i32 = 7;
-/// `safety_mode` NORMAL.
-pub const SAFETY_MODE_NORMAL: i32 = 1;
-/// `safety_mode` PROTECTIVE_STOP.
-pub const SAFETY_MODE_PROTECTIVE_STOP: i32 = 3;
-/// `runtime_state` PLAYING.
-pub const RUNTIME_PLAYING: u32 = 2;
 
 /// One state package from the robot.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -2,29 +2,28 @@
 //!
 //! Before the loop: real-time set-up of this thread ([`super::setup`]), the iceoryx2 node and
 //! the command subscriber (created and connected here, so the loop never connects). Each tick:
-//! sleep to the absolute deadline, poll the newest robot state, take the newest command,
-//! [`TickCore::tick`], send the servo target (or servo stop), push a [`TickRecord`] to the
-//! ring. The tick allocates nothing, takes no lock, logs nothing, makes no system call but
-//! the RTDE send/recv and the iceoryx2 receive, and cannot panic.
+//! sleep to the absolute deadline, then [`LoopTick::tick`] (poll the newest robot state, take
+//! the newest command, [`TickCore::tick`], send the servo target or servo stop), then push
+//! its [`TickRecord`] to the ring. The tick allocates nothing, takes no lock, logs nothing,
+//! makes no system call but the RTDE send/recv and the iceoryx2 receive, and cannot panic
+//! (`controller/tests/no_alloc.rs` measures a whole tick).
 //!
 //! Deadlines are `start + k * period`. A tick that wakes after its next deadline counts as an
 //! overrun and the deadlines it missed are skipped (the motion clock is the executor's and
 //! advances one period per tick, so the arm slows rather than jumps).
 
 use super::clock;
-use super::ring::TickRing;
+use super::loop_tick::LoopTick;
+use super::ring::{RingProducer, RING_TICKS};
 use super::setup::{self, RtReport, RtSetupError};
 use super::tick::{TickCore, TickRecord};
-use crate::link::servo::command::SERVO_STOP;
-use crate::link::{RobotLink, ServoCommand};
-use crate::safety::SafetyOutput;
+use crate::link::RobotLink;
 use iceoryx2::port::update_connections::UpdateConnections;
 use lava_config::ControllerConfig;
 use lava_msg::ports::{self, PortOpenError};
-use lava_msg::{ControllerStatus, FaultCode, Header, PrimitiveCommand, TickTelemetry};
+use lava_msg::{FaultCode, PrimitiveCommand};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::Instant;
 use thiserror::Error;
 
 /// Why the loop could not start.
@@ -47,6 +46,8 @@ pub struct LoopSummary {
     pub ticks: u64,
     /// Ticks that woke after their next deadline.
     pub overruns: u64,
+    /// Servo packages the socket did not take within their tick.
+    pub send_stalls: u64,
     /// The fault the loop ended in (None = stopped on request).
     pub fault: Option<FaultCode>,
 }
@@ -61,7 +62,7 @@ pub struct LoopParts {
     /// The configuration.
     pub cfg: ControllerConfig,
     /// Where tick records go.
-    pub ring: Arc<TickRing<TickRecord>>,
+    pub ring: RingProducer<TickRecord, RING_TICKS>,
     /// Set to end the loop.
     pub stop: Arc<AtomicBool>,
     /// The command service's name.
@@ -76,28 +77,17 @@ pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStar
         mut link,
         mut core,
         cfg,
-        ring,
+        mut ring,
         stop,
         command_service,
         require_rt,
     } = parts;
     let rt = setup::apply(&cfg.rt, require_rt)?;
     let node = ports::node()?;
-    let commands = ports::subscriber::<PrimitiveCommand>(&node, &command_service)?;
+    let mut commands = ports::subscriber::<PrimitiveCommand>(&node, &command_service)?;
     let _ = commands.update_connections();
     let period_ns = ((cfg.servo.period_s * 1e9) as u64).max(1);
-    let servo = |q| ServoCommand {
-        q,
-        t: cfg.servo.period_s,
-        lookahead: cfg.servo.lookahead_time,
-        gain: cfg.servo.gain,
-    };
-    let mut summary = LoopSummary {
-        rt,
-        ..LoopSummary::default()
-    };
-    let mut status = ControllerStatus::default();
-    let mut link_down = false;
+    let mut tick = LoopTick::new(&cfg);
     let start = clock::now_ns().saturating_add(period_ns);
     let mut k = 0u64;
     while !stop.load(Ordering::Relaxed) {
@@ -106,84 +96,19 @@ pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStar
         let woke = clock::now_ns();
         let behind = woke.saturating_sub(deadline) / period_ns;
         if behind > 0 {
-            summary.overruns = summary.overruns.saturating_add(1);
+            tick.overruns = tick.overruns.saturating_add(1);
         }
         k = k.saturating_add(behind).saturating_add(1);
-
-        // Newest robot state; a failed read or a stale stream is a link fault.
-        let mut link_fault = None;
-        if !link_down {
-            if link.rtde.poll().is_err() {
-                link_fault = Some(FaultCode::ConnectionLost);
-            } else if link
-                .rtde
-                .check_fresh(Instant::now(), cfg.robot.stale_after)
-                .is_err()
-            {
-                link_fault = Some(FaultCode::StaleState);
-            }
-        }
-        // Newest command: drain the subscriber, keep the last real command (a heartbeat only
-        // when nothing else came: it must not hide a command that arrived with it).
-        let mut newest: Option<PrimitiveCommand> = None;
-        while let Ok(Some(sample)) = commands.receive() {
-            let cmd = *sample.payload();
-            let is_heartbeat = cmd.kind == lava_msg::command::HEARTBEAT;
-            if !is_heartbeat || newest.is_none_or(|n| n.kind == lava_msg::command::HEARTBEAT) {
-                newest = Some(cmd);
-            }
-        }
-        let state = *link.rtde.state();
-        let out = core.tick(woke, &state, newest.as_ref(), link_fault);
-        if link_fault == Some(FaultCode::ConnectionLost) {
-            link_down = true;
-        }
-        let (target, streaming) = match out {
-            SafetyOutput::Servo(q) => {
-                if !link_down && link.rtde.send_servo(&servo(q)).is_err() {
-                    link_down = true;
-                    core.filter.latch(FaultCode::ConnectionLost);
-                }
-                (q, 1)
-            }
-            SafetyOutput::Stop => {
-                if !link_down
-                    && link
-                        .rtde
-                        .send_command(SERVO_STOP, cfg.servo.stop_deceleration)
-                        .is_err()
-                {
-                    link_down = true;
-                }
-                (core.executor.target(), 0)
-            }
-        };
-        let done = clock::now_ns();
-        summary.ticks = summary.ticks.saturating_add(1);
-        core.fill_status(&mut status);
-        status.overruns = summary.overruns;
-        status.header = Header {
-            sequence: summary.ticks,
-            capture_ns: woke,
-            publish_ns: done,
-        };
-        let telemetry = TickTelemetry {
-            header: Header {
-                sequence: summary.ticks,
-                capture_ns: deadline,
-                publish_ns: done,
-            },
-            scheduled_ns: deadline,
-            woke_ns: woke,
-            compute_ns: done.saturating_sub(woke),
-            state: status.state,
-            streaming,
-            target_q: target,
-            actual_q: state.actual_q,
-        };
-        ring.push(TickRecord { telemetry, status });
+        let record = tick.tick(&mut link.rtde, &mut core, &mut commands, deadline, woke);
+        ring.push(record);
     }
     let fault = core.filter.fault();
-    summary.fault = (fault != FaultCode::None).then_some(fault);
+    let summary = LoopSummary {
+        rt,
+        ticks: tick.ticks,
+        overruns: tick.overruns,
+        send_stalls: tick.send_stalls,
+        fault: (fault != FaultCode::None).then_some(fault),
+    };
     Ok((link, summary))
 }

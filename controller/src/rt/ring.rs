@@ -1,77 +1,95 @@
-//! [`TickRing`]: a fixed-capacity single-producer single-consumer ring that carries one
-//! record per tick from the real-time thread to the telemetry thread, wait-free on both sides.
+//! The telemetry ring: one record per tick from the real-time thread to the telemetry thread,
+//! on `heapless::spsc::Queue` (wait-free on both sides, fixed capacity, no allocation after
+//! construction, no unsafe code of ours).
 //!
-//! Invariants: slots are allocated once at construction; `push` never blocks or allocates and
-//! drops the record (counting it) when the ring is full; the producer writes only slots the
-//! consumer has released and publishes them with a Release store of `head`; the consumer
-//! reads only slots published to it (Acquire load of `head`) and releases them with a Release
-//! store of `tail`. Only one producer thread and one consumer thread may use a ring.
+//! [`tick_ring`] makes the queue once on the heap and splits it into a [`RingProducer`] (the
+//! control loop's) and a [`RingConsumer`] (the drain's). The split halves borrow the queue
+//! for `'static`, so the queue is leaked: one ring lives as long as the controller process
+//! (one per `lava-controller run`), as a `static` would.
+//!
+//! Invariants: [`RingProducer::push`] never blocks or allocates; when the ring is full the
+//! record is dropped and counted ([`RingStats::dropped`]); records come out in the order they
+//! went in. The queue holds `N - 1` records (heapless's `spsc::Queue<T, N>`).
 
-use std::cell::UnsafeCell;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use heapless::spsc::{Consumer, Producer, Queue};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
-/// The ring.
-#[derive(Debug)]
-pub struct TickRing<T: Copy> {
-    slots: Box<[UnsafeCell<T>]>,
-    head: AtomicUsize,
-    tail: AtomicUsize,
-    dropped: AtomicU64,
+/// The controller's ring size: 8191 records, 16 s at 500 Hz.
+pub const RING_TICKS: usize = 8192;
+
+/// The real-time side.
+pub struct RingProducer<T: 'static, const N: usize> {
+    inner: Producer<'static, T, N>,
+    dropped: Arc<AtomicU64>,
 }
 
-// SAFETY: slot access follows the producer/consumer protocol of the module docs, so a slot is
-// never accessed by both threads at once; `T: Copy + Send` holds no references to share.
-unsafe impl<T: Copy + Send> Sync for TickRing<T> {}
+/// The telemetry side.
+pub struct RingConsumer<T: 'static, const N: usize> {
+    inner: Consumer<'static, T, N>,
+}
 
-impl<T: Copy> TickRing<T> {
-    /// A ring of `capacity` slots (at least 2), each set to `fill`.
-    pub fn new(capacity: usize, fill: T) -> Self {
-        let slots = (0..capacity.max(2))
-            .map(|_| UnsafeCell::new(fill))
-            .collect();
-        TickRing {
-            slots,
-            head: AtomicUsize::new(0),
-            tail: AtomicUsize::new(0),
-            dropped: AtomicU64::new(0),
+/// Counters anyone may read.
+#[derive(Debug, Clone, Default)]
+pub struct RingStats {
+    dropped: Arc<AtomicU64>,
+}
+
+impl<T: 'static, const N: usize> std::fmt::Debug for RingProducer<T, N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RingProducer")
+            .field("len", &self.inner.len())
+            .field("capacity", &self.inner.capacity())
+            .finish()
+    }
+}
+
+impl<T: 'static, const N: usize> std::fmt::Debug for RingConsumer<T, N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RingConsumer")
+            .field("len", &self.inner.len())
+            .field("capacity", &self.inner.capacity())
+            .finish()
+    }
+}
+
+/// A ring of `N - 1` records.
+pub fn tick_ring<T: 'static, const N: usize>() -> (RingProducer<T, N>, RingConsumer<T, N>, RingStats)
+{
+    let queue: &'static mut Queue<T, N> = Box::leak(Box::new(Queue::new()));
+    let (inner, consumer) = queue.split();
+    let stats = RingStats::default();
+    let producer = RingProducer {
+        inner,
+        dropped: stats.dropped.clone(),
+    };
+    (producer, RingConsumer { inner: consumer }, stats)
+}
+
+impl<T: 'static, const N: usize> RingProducer<T, N> {
+    /// Appends `value`, or drops it (counted) when full. Returns whether it was stored.
+    pub fn push(&mut self, value: T) -> bool {
+        match self.inner.enqueue(value) {
+            Ok(()) => true,
+            Err(_) => {
+                self.dropped.fetch_add(1, Ordering::Relaxed);
+                false
+            }
         }
     }
+}
 
+impl<T: 'static, const N: usize> RingConsumer<T, N> {
+    /// Takes the oldest record, if any.
+    pub fn pop(&mut self) -> Option<T> {
+        self.inner.dequeue()
+    }
+}
+
+impl RingStats {
     /// Records dropped because the ring was full.
     pub fn dropped(&self) -> u64 {
         self.dropped.load(Ordering::Relaxed)
-    }
-
-    /// Producer: appends `value`, or drops it when full. Returns whether it was stored.
-    pub fn push(&self, value: T) -> bool {
-        let n = self.slots.len();
-        let head = self.head.load(Ordering::Relaxed);
-        let next = (head + 1) % n;
-        if next == self.tail.load(Ordering::Acquire) {
-            self.dropped.fetch_add(1, Ordering::Relaxed);
-            return false;
-        }
-        if let Some(slot) = self.slots.get(head) {
-            // SAFETY: `head` is not yet published, and the consumer has released it (it is
-            // not `tail`..`head`), so only the producer touches this slot now.
-            unsafe { *slot.get() = value };
-        }
-        self.head.store(next, Ordering::Release);
-        true
-    }
-
-    /// Consumer: takes the oldest record, if any.
-    pub fn pop(&self) -> Option<T> {
-        let n = self.slots.len();
-        let tail = self.tail.load(Ordering::Relaxed);
-        if tail == self.head.load(Ordering::Acquire) {
-            return None;
-        }
-        // SAFETY: `tail` != `head` (Acquire): the producer published this slot and will not
-        // touch it until `tail` moves past it.
-        let value = self.slots.get(tail).map(|slot| unsafe { *slot.get() });
-        self.tail.store((tail + 1) % n, Ordering::Release);
-        value
     }
 }
 
@@ -81,33 +99,29 @@ mod tests {
 
     #[test]
     fn fifo_order_and_drop_when_full() {
-        let ring = TickRing::new(4, 0u32);
-        assert!(ring.push(1) && ring.push(2) && ring.push(3));
-        assert!(!ring.push(4));
-        assert_eq!(ring.dropped(), 1);
-        assert_eq!((ring.pop(), ring.pop()), (Some(1), Some(2)));
-        assert!(ring.push(5));
-        assert_eq!(
-            (ring.pop(), ring.pop(), ring.pop()),
-            (Some(3), Some(5), None)
-        );
+        let (mut tx, mut rx, stats) = tick_ring::<u32, 4>();
+        assert!(tx.push(1) && tx.push(2) && tx.push(3));
+        assert!(!tx.push(4), "4 slots hold 3 records");
+        assert_eq!(stats.dropped(), 1);
+        assert_eq!((rx.pop(), rx.pop()), (Some(1), Some(2)));
+        assert!(tx.push(5));
+        assert_eq!((rx.pop(), rx.pop(), rx.pop()), (Some(3), Some(5), None));
     }
 
     #[test]
     fn crosses_threads_in_order() {
-        let ring = std::sync::Arc::new(TickRing::new(64, 0u64));
-        let r = ring.clone();
+        let (mut tx, mut rx, _) = tick_ring::<u64, 64>();
         let producer = std::thread::spawn(move || {
             let mut i = 1;
             while i <= 10_000 {
-                if r.push(i) {
+                if tx.push(i) {
                     i += 1;
                 }
             }
         });
         let mut expect = 1;
         while expect <= 10_000 {
-            if let Some(v) = ring.pop() {
+            if let Some(v) = rx.pop() {
                 assert_eq!(v, expect);
                 expect += 1;
             }

@@ -8,11 +8,11 @@
 
 use super::check::{check_target, Violation};
 use crate::executor::ExecutorOutput;
-use crate::link::state::SAFETY_MODE_PROTECTIVE_STOP;
 use crate::link::RobotState;
 use lava_config::SafetyLimits;
 use lava_kinematics::Ur5e;
 use lava_msg::FaultCode;
+use lava_rtde::robot_modes::SAFETY_MODE_PROTECTIVE_STOP;
 
 /// What to send this tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,7 +40,6 @@ pub struct SafetyFilter {
     prev: Option<([f64; 6], [f64; 6])>,
     fault: FaultCode,
     violation: Option<Violation>,
-    violations: u64,
 }
 
 impl SafetyFilter {
@@ -54,7 +53,6 @@ impl SafetyFilter {
             prev: None,
             fault: FaultCode::None,
             violation: None,
-            violations: 0,
         }
     }
 
@@ -86,6 +84,18 @@ impl SafetyFilter {
         self.phase = Phase::Faulted;
     }
 
+    /// Begins a controlled stop from outside (the link did not take a target): from the last
+    /// target sent, the arm is brought to rest at the acceleration limits, then the filter is
+    /// faulted. A stop or fault already under way is left as it is.
+    pub fn stop_controlled(&mut self, fault: FaultCode) {
+        if self.phase == Phase::Normal {
+            self.phase = Phase::Stopping;
+        }
+        if self.fault == FaultCode::None {
+            self.fault = fault;
+        }
+    }
+
     /// Filters one executor output against the newest robot state.
     pub fn filter(&mut self, state: &RobotState, proposed: ExecutorOutput) -> SafetyOutput {
         if self.phase == Phase::Faulted {
@@ -112,7 +122,6 @@ impl SafetyFilter {
                     return SafetyOutput::Servo(q);
                 }
                 Err(violation) => {
-                    self.violations += 1;
                     self.violation = Some(violation);
                     self.fault = FaultCode::SafetyLimit;
                     self.phase = Phase::Stopping;
@@ -127,11 +136,8 @@ impl SafetyFilter {
         let mut q = prev_q;
         let mut v = prev_v;
         let mut moving = false;
-        let l = &self.limits;
-        let bounds = l
-            .max_acceleration
-            .iter()
-            .zip(l.joint_min.iter().zip(&l.joint_max));
+        let l = &self.limits.joints;
+        let bounds = l.max_acceleration.iter().zip(l.lower.iter().zip(&l.upper));
         for (((qj, vj), q0), (amax, (lo, hi))) in
             q.iter_mut().zip(v.iter_mut()).zip(&prev_q).zip(bounds)
         {

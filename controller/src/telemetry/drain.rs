@@ -5,7 +5,7 @@
 //! [`ControllerStatus`] over iceoryx2. Its publishers are created before it reports ready,
 //! and the control loop starts only after that.
 
-use crate::rt::ring::TickRing;
+use crate::rt::ring::{RingConsumer, RING_TICKS};
 use crate::rt::tick::TickRecord;
 use crate::telemetry::csv_row;
 use lava_msg::ports::{self, PortOpenError};
@@ -66,6 +66,7 @@ fn same(a: &ControllerStatus, b: &ControllerStatus) -> bool {
     let strip = |s: &ControllerStatus| ControllerStatus {
         header: Default::default(),
         overruns: 0,
+        actual_q: [0.0; 6],
         ..*s
     };
     strip(a) == strip(b)
@@ -76,13 +77,13 @@ impl TelemetryDrain {
     /// the ring is empty.
     pub fn spawn(
         self,
-        ring: Arc<TickRing<TickRecord>>,
+        mut ring: RingConsumer<TickRecord, RING_TICKS>,
         stop: Arc<AtomicBool>,
     ) -> Result<JoinHandle<DrainSummary>, TelemetryDrainError> {
         let (ready_tx, ready_rx) = mpsc::channel::<Result<(), TelemetryDrainError>>();
         let handle = std::thread::Builder::new()
             .name("lava-telemetry".to_owned())
-            .spawn(move || self.body(&ring, &stop, &ready_tx))
+            .spawn(move || self.body(&mut ring, &stop, &ready_tx))
             .map_err(|e| TelemetryDrainError::Thread(e.to_string()))?;
         match ready_rx.recv() {
             Ok(Ok(())) => Ok(handle),
@@ -95,7 +96,7 @@ impl TelemetryDrain {
 
     fn body(
         self,
-        ring: &TickRing<TickRecord>,
+        ring: &mut RingConsumer<TickRecord, RING_TICKS>,
         stop: &AtomicBool,
         ready: &mpsc::Sender<Result<(), TelemetryDrainError>>,
     ) -> DrainSummary {

@@ -10,7 +10,7 @@ use lava_controller::executor::{Executor, ExecutorOutput, PlanHandoff, PlanWorke
 use lava_controller::link::RobotState;
 use lava_controller::safety::{SafetyFilter, SafetyOutput};
 use lava_msg::{Header, PrimitiveCommand};
-use lava_sim::arm::Arm;
+use lava_sim::arm::{Arm, ServoLaw};
 use std::sync::{Arc, OnceLock};
 
 /// Virtual start time, ns (well above any command age).
@@ -95,14 +95,18 @@ impl Rig {
                 if self.arm.check_target(&q, t).is_err() {
                     self.sim_violations += 1;
                 }
-                self.arm.servo(q, t, self.cfg.servo.lookahead_time);
+                let servo = &self.cfg.servo;
+                self.arm
+                    .servo(q, ServoLaw::new(servo.gain, servo.lookahead_time));
             }
             SafetyOutput::Stop => {
                 self.stops += 1;
                 self.arm.stop(self.cfg.servo.stop_deceleration);
             }
         }
-        self.arm.step();
+        if self.arm.step().is_err() {
+            self.sim_violations += 1;
+        }
         self.refresh_state();
         safe
     }
@@ -132,6 +136,136 @@ impl Rig {
             sequence,
             capture_ns: self.now_ns,
             publish_ns: self.now_ns,
+        }
+    }
+}
+
+/// An RTDE link to an in-memory simulator (the real server session and robot, no sockets)
+/// with LAVA's control program running on it.
+pub fn memory_link(
+    cfg: &ControllerConfig,
+) -> (
+    std::rc::Rc<std::cell::RefCell<lava_sim::memory::MemoryServer>>,
+    lava_controller::link::RtdeClient<lava_sim::memory::MemoryStream>,
+) {
+    use lava_sim::memory::{MemoryServer, MemoryStream};
+    let server = std::rc::Rc::new(std::cell::RefCell::new(MemoryServer::new(
+        SimConfig::default(),
+    )));
+    let stream = MemoryStream::connect(&server);
+    let link = lava_controller::link::RtdeClient::over(
+        stream,
+        std::time::Duration::from_secs(2),
+        1.0 / cfg.servo.period_s,
+    )
+    .unwrap();
+    let script = lava_controller::link::control_program::render(&cfg.servo);
+    server
+        .borrow_mut()
+        .shared
+        .robot
+        .load_script(&script)
+        .unwrap();
+    (server, link)
+}
+
+/// A whole control loop without sockets: the in-memory simulator and link, executor, safety
+/// filter and a real planner thread, and real iceoryx2 command ports (this process is
+/// vision). The test drives the periods ([`LoopRig::vision_and_robot`]) and the ticks.
+pub struct LoopRig {
+    pub server: std::rc::Rc<std::cell::RefCell<lava_sim::memory::MemoryServer>>,
+    pub link: lava_controller::link::RtdeClient<lava_sim::memory::MemoryStream>,
+    pub core: lava_controller::rt::tick::TickCore,
+    pub tick: lava_controller::rt::loop_tick::LoopTick,
+    pub commands: lava_msg::ports::IpcSubscriber<PrimitiveCommand>,
+    publisher: lava_msg::ports::IpcPublisher<PrimitiveCommand>,
+    _node: lava_msg::ports::IpcNode,
+    stop: Arc<std::sync::atomic::AtomicBool>,
+    planner: Option<std::thread::JoinHandle<()>>,
+    seq: u64,
+    periods: u64,
+}
+
+impl LoopRig {
+    /// A rig whose command service is private to this process and `name`.
+    pub fn new(name: &str) -> LoopRig {
+        use iceoryx2::port::update_connections::UpdateConnections;
+        use lava_msg::{ports, service};
+        let mut cfg = ControllerConfig::default();
+        cfg.executor.plan_timeout = std::time::Duration::from_secs(60);
+        let (server, link) = memory_link(&cfg);
+        let rig = Rig::with_config(cfg.clone());
+        let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let planner = rig
+            .worker
+            .clone()
+            .spawn(rig.handoff.clone(), stop.clone())
+            .unwrap();
+        let service = service::scoped(
+            &format!("{name}-{}", std::process::id()),
+            service::PRIMITIVE_COMMAND,
+        );
+        let node = ports::node().unwrap();
+        let commands = ports::subscriber::<PrimitiveCommand>(&node, &service).unwrap();
+        let publisher = ports::publisher::<PrimitiveCommand>(&node, &service).unwrap();
+        // As the control loop does before its first tick: connect the ports.
+        commands.update_connections().unwrap();
+        LoopRig {
+            server,
+            link,
+            core: lava_controller::rt::tick::TickCore::new(rig.executor, rig.filter),
+            tick: lava_controller::rt::loop_tick::LoopTick::new(&cfg),
+            commands,
+            publisher,
+            _node: node,
+            stop,
+            planner: Some(planner),
+            seq: 0,
+            periods: 0,
+        }
+    }
+
+    /// The world's side of one period: the simulator steps, and vision sends a direct scoop
+    /// while the controller waits (heartbeats otherwise). Returns the wall time of the tick.
+    pub fn vision_and_robot(&mut self) -> u64 {
+        use lava_msg::ControllerState;
+        self.server.borrow_mut().step().unwrap();
+        self.periods += 1;
+        let now = lava_msg::clock::now_ns();
+        let state = self.core.executor.state();
+        if state == ControllerState::Planning {
+            // The planner thread plans in real time; the loop must not outrun it.
+            std::thread::sleep(std::time::Duration::from_micros(200));
+        }
+        if state == ControllerState::WaitCommand || self.periods.is_multiple_of(50) {
+            let h = |sequence| Header {
+                sequence,
+                capture_ns: now,
+                publish_ns: now,
+            };
+            let cmd = if state == ControllerState::WaitCommand {
+                self.seq += 1;
+                PrimitiveCommand::direct_scoop(h(self.seq), 0.03)
+            } else {
+                PrimitiveCommand::heartbeat(h(0))
+            };
+            self.publisher.send_copy(cmd).unwrap();
+        }
+        now
+    }
+
+    /// One whole loop tick at `now`.
+    pub fn tick(&mut self, now: u64) -> lava_controller::rt::tick::TickRecord {
+        self.tick
+            .tick(&mut self.link, &mut self.core, &mut self.commands, now, now)
+    }
+}
+
+impl Drop for LoopRig {
+    fn drop(&mut self) {
+        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        if let Some(t) = self.planner.take() {
+            let _ = t.join();
         }
     }
 }

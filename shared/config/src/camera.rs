@@ -1,36 +1,22 @@
-//! Configuration of the simulated wrist camera (`[camera]` of `config/world*.toml`): the
-//! D435i colour intrinsics, the hand-eye transform (camera in the tool-flange frame) and the
-//! domain-randomisation ranges.
+//! The simulated wrist camera's configuration: its geometry (intrinsics and hand-eye
+//! transform) is the workcell's ([`crate::workcell::CameraGeometry`]); `[camera]` of
+//! `config/world*.toml` holds only the domain-randomisation ranges ([`AppearanceRaw`]). The
+//! checked [`CameraConfig`] joins the two for the renderer.
 //!
 //! Invariants of the checked [`CameraConfig`]: the image is at most 1920x1080 and at least
 //! 16x16; the principal point lies inside the image; focal lengths are positive; the camera's
-//! optical frame is x right, y down, z forward (OpenCV/RealSense convention).
+//! optical frame is x right, y down, z forward (OpenCV/RealSense convention); every range is
+//! bounded.
 
-use crate::check::{in_range, int_in_range};
+use crate::check::in_range;
 use crate::error::FieldError;
+use crate::workcell::CameraGeometry;
 use serde::Deserialize;
-use std::f64::consts::PI;
 
-/// `[camera]` as written.
+/// `[camera]` of a world file as written: the appearance ranges.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct CameraRaw {
-    /// Image width, px.
-    pub width: i64,
-    /// Image height, px.
-    pub height: i64,
-    /// Focal length along x, px.
-    pub fx: f64,
-    /// Focal length along y, px.
-    pub fy: f64,
-    /// Principal point x, px.
-    pub cx: f64,
-    /// Principal point y, px.
-    pub cy: f64,
-    /// Camera origin in the flange frame, m.
-    pub hand_eye_translation: [f64; 3],
-    /// Camera orientation in the flange frame as roll, pitch, yaw (rad, applied z-y-x).
-    pub hand_eye_rpy: [f64; 3],
+pub struct AppearanceRaw {
     /// Largest change of each colour channel under domain randomisation (0..1).
     pub colour_jitter: f64,
     /// Largest relative change of the light intensity.
@@ -39,21 +25,13 @@ pub struct CameraRaw {
     pub noise_sigma: f64,
     /// Largest Gaussian blur radius, px.
     pub blur_radius: f64,
-    /// Largest bowl offset in x and y, m.
+    /// Largest bowl offset in x and y, m (datasets only: a live world keeps its bowl).
     pub bowl_offset: f64,
 }
 
-impl Default for CameraRaw {
+impl Default for AppearanceRaw {
     fn default() -> Self {
-        CameraRaw {
-            width: 640,
-            height: 480,
-            fx: 615.0,
-            fy: 615.0,
-            cx: 320.0,
-            cy: 240.0,
-            hand_eye_translation: [0.0, -0.07, 0.0],
-            hand_eye_rpy: [-0.35, 0.0, 0.0],
+        AppearanceRaw {
             colour_jitter: 0.12,
             light_jitter: 0.3,
             noise_sigma: 4.0,
@@ -63,7 +41,7 @@ impl Default for CameraRaw {
     }
 }
 
-/// The checked camera.
+/// The checked camera: the workcell's geometry and the world's appearance ranges.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CameraConfig {
     /// Image width, px.
@@ -88,27 +66,15 @@ pub struct CameraConfig {
     pub bowl_offset: f64,
 }
 
-impl CameraRaw {
-    /// Checks every bound.
-    pub fn validate(self) -> Result<CameraConfig, FieldError> {
-        let width = int_in_range("camera.width", self.width, 16, 1920)? as usize;
-        let height = int_in_range("camera.height", self.height, 16, 1080)? as usize;
-        let fx = in_range("camera.fx", self.fx, 10.0, 5000.0)?;
-        let fy = in_range("camera.fy", self.fy, 10.0, 5000.0)?;
-        let cx = in_range("camera.cx", self.cx, 0.0, width as f64)?;
-        let cy = in_range("camera.cy", self.cy, 0.0, height as f64)?;
-        for (i, v) in self.hand_eye_translation.iter().enumerate() {
-            in_range(&format!("camera.hand_eye_translation[{i}]"), *v, -0.5, 0.5)?;
-        }
-        for (i, v) in self.hand_eye_rpy.iter().enumerate() {
-            in_range(&format!("camera.hand_eye_rpy[{i}]"), *v, -PI, PI)?;
-        }
+impl AppearanceRaw {
+    /// Checks every bound and joins the ranges to `geometry`.
+    pub fn validate(self, geometry: &CameraGeometry) -> Result<CameraConfig, FieldError> {
         Ok(CameraConfig {
-            width,
-            height,
-            intrinsics: [fx, fy, cx, cy],
-            hand_eye_translation: self.hand_eye_translation,
-            hand_eye_rpy: self.hand_eye_rpy,
+            width: geometry.width,
+            height: geometry.height,
+            intrinsics: geometry.intrinsics,
+            hand_eye_translation: geometry.hand_eye_translation,
+            hand_eye_rpy: geometry.hand_eye_rpy,
             colour_jitter: in_range("camera.colour_jitter", self.colour_jitter, 0.0, 0.5)?,
             light_jitter: in_range("camera.light_jitter", self.light_jitter, 0.0, 0.9)?,
             noise_sigma: in_range("camera.noise_sigma", self.noise_sigma, 0.0, 50.0)?,

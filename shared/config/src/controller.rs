@@ -10,6 +10,7 @@ use crate::executor::{ExecutorParams, ExecutorRaw};
 use crate::limits::{LimitsRaw, SafetyLimits};
 use crate::load::Validate;
 use crate::rt::{RtParams, RtRaw};
+use crate::workcell::WorkcellConfig;
 use serde::Deserialize;
 use std::net::Ipv4Addr;
 use std::time::Duration;
@@ -134,6 +135,8 @@ pub struct ControllerConfig {
     pub executor: ExecutorParams,
     /// Real-time settings of the control thread.
     pub rt: RtParams,
+    /// The workcell (bowl, spoon, camera, observation pose).
+    pub workcell: WorkcellConfig,
 }
 
 impl Default for ControllerConfig {
@@ -148,7 +151,28 @@ impl Default for ControllerConfig {
 impl Validate for ControllerFile {
     type Checked = ControllerConfig;
 
+    /// With the default workcell.
     fn validate(self) -> Result<ControllerConfig, FieldError> {
+        self.validate_in(&WorkcellConfig::default())
+    }
+}
+
+/// Loads a controller file (or the defaults when `None`) in `workcell`.
+pub fn load_controller(
+    file: Option<&std::path::Path>,
+    workcell: &WorkcellConfig,
+) -> Result<ControllerConfig, crate::ConfigError> {
+    let raw = match file {
+        Some(path) => crate::load::read_raw::<ControllerFile>(path)?,
+        None => ControllerFile::default(),
+    };
+    let name = file.unwrap_or(std::path::Path::new("(default controller)"));
+    raw.validate_in(workcell).map_err(|e| e.in_file(name))
+}
+
+impl ControllerFile {
+    /// Checks every bound; the observation pose and the spoon come from `workcell`.
+    pub fn validate_in(self, workcell: &WorkcellConfig) -> Result<ControllerConfig, FieldError> {
         let r = self.robot;
         let s = self.servo;
         let frequency = in_range("servo.frequency_hz", s.frequency_hz, 125.0, 500.0)?;
@@ -159,10 +183,11 @@ impl Validate for ControllerFile {
                 limit: "125 (CB3) or 500 (e-Series)".to_owned(),
             });
         }
-        let limits = self.limits.validate()?;
-        let executor = self.executor.validate()?;
+        let limits = self.limits.validate(workcell.spoon.length)?;
+        let executor = self.executor.validate(workcell)?;
         let rt = self.rt.validate()?;
         Ok(ControllerConfig {
+            workcell: *workcell,
             limits,
             executor,
             rt,

@@ -5,6 +5,7 @@
 
 use crate::check::{in_range, joints};
 use crate::error::FieldError;
+use crate::workcell::{BowlRegion, WorkcellConfig};
 use serde::Deserialize;
 use std::time::Duration;
 
@@ -12,8 +13,6 @@ use std::time::Duration;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExecutorRaw {
-    /// The observation pose (camera over the bowl), rad.
-    pub observation_q: [f64; 6],
     /// The bite-transfer pose, rad.
     pub transfer_q: [f64; 6],
     /// How high the spoon lifts after a primitive, m.
@@ -36,7 +35,6 @@ impl Default for ExecutorRaw {
     fn default() -> Self {
         use std::f64::consts::FRAC_PI_2;
         ExecutorRaw {
-            observation_q: [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0],
             transfer_q: [0.6, -1.4, 1.3, -1.5, -FRAC_PI_2, 0.0],
             lift_height: 0.08,
             transfer_hold_s: 0.5,
@@ -52,8 +50,10 @@ impl Default for ExecutorRaw {
 /// The checked executor parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExecutorParams {
-    /// Observation pose, rad.
+    /// Observation pose, rad (the workcell's `observation.q`).
     pub observation_q: [f64; 6],
+    /// Where a command's bowl pose may be (the workcell's bowl region).
+    pub bowl_region: BowlRegion,
     /// Bite-transfer pose, rad.
     pub transfer_q: [f64; 6],
     /// Lift height, m.
@@ -73,14 +73,16 @@ pub struct ExecutorParams {
 }
 
 impl ExecutorRaw {
-    /// Checks every field.
-    pub fn validate(self) -> Result<ExecutorParams, FieldError> {
+    /// Checks every field; the cycle starts and ends at the workcell's observation pose and
+    /// commands' bowls must lie in its bowl region.
+    pub fn validate(self, workcell: &WorkcellConfig) -> Result<ExecutorParams, FieldError> {
         let tau = std::f64::consts::TAU;
         let secs = |field: &str, v: f64, min: f64, max: f64| {
             in_range(field, v, min, max).map(Duration::from_secs_f64)
         };
         Ok(ExecutorParams {
-            observation_q: joints("executor.observation_q", self.observation_q, tau)?,
+            observation_q: workcell.observation_q,
+            bowl_region: workcell.bowl_region,
             transfer_q: joints("executor.transfer_q", self.transfer_q, tau)?,
             lift_height: in_range("executor.lift_height", self.lift_height, 0.0, 0.3)?,
             transfer_hold: secs("executor.transfer_hold_s", self.transfer_hold_s, 0.0, 60.0)?,

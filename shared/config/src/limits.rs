@@ -1,11 +1,13 @@
 //! `[limits]` of `controller*.toml`: the safety filter's joint and workspace limits.
 //!
+//! The joint limits are validated into the one joint-limit type, `lava_kinematics::JointLimits`.
 //! Invariants after validation: every bound is finite; `joint_min < joint_max` per joint,
 //! velocities in (0, pi] rad/s (the UR5e's 180 deg/s), accelerations in (0, 40] rad/s^2, and
 //! the spoon-tip box is non-empty.
 
 use crate::check::{in_range, joints};
 use crate::error::FieldError;
+use lava_kinematics::JointLimits;
 use serde::Deserialize;
 
 /// `[limits]` as written.
@@ -24,8 +26,6 @@ pub struct LimitsRaw {
     pub tip_min: [f64; 3],
     /// Spoon-tip workspace box, upper corner, m.
     pub tip_max: [f64; 3],
-    /// Spoon length along the flange z axis, m (the tip the box applies to).
-    pub tool_length: f64,
 }
 
 impl Default for LimitsRaw {
@@ -38,7 +38,6 @@ impl Default for LimitsRaw {
             max_acceleration: [8.0; 6],
             tip_min: [-0.9, -0.9, 0.0],
             tip_max: [0.9, 0.9, 1.0],
-            tool_length: 0.10,
         }
     }
 }
@@ -46,34 +45,28 @@ impl Default for LimitsRaw {
 /// The checked safety limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SafetyLimits {
-    /// Lower joint limits, rad.
-    pub joint_min: [f64; 6],
-    /// Upper joint limits, rad.
-    pub joint_max: [f64; 6],
-    /// Joint speed limits, rad/s.
-    pub max_velocity: [f64; 6],
-    /// Joint acceleration limits, rad/s^2.
-    pub max_acceleration: [f64; 6],
+    /// Joint position range, speed and acceleration limits.
+    pub joints: JointLimits,
     /// Spoon-tip box lower corner, m.
     pub tip_min: [f64; 3],
     /// Spoon-tip box upper corner, m.
     pub tip_max: [f64; 3],
-    /// Spoon length, m.
+    /// Spoon length, m (the workcell's `spoon.length`: the tip the box applies to).
     pub tool_length: f64,
 }
 
 impl LimitsRaw {
-    /// Checks every bound.
-    pub fn validate(self) -> Result<SafetyLimits, FieldError> {
+    /// Checks every bound; the box applies to a spoon tip `tool_length` m along the flange z.
+    pub fn validate(self, tool_length: f64) -> Result<SafetyLimits, FieldError> {
         let tau = std::f64::consts::TAU;
-        let joint_min = joints("limits.joint_min", self.joint_min, tau)?;
-        let joint_max = joints("limits.joint_max", self.joint_max, tau)?;
+        let lower = joints("limits.joint_min", self.joint_min, tau)?;
+        let upper = joints("limits.joint_max", self.joint_max, tau)?;
         for i in 0..6 {
-            if joint_min[i] >= joint_max[i] {
+            if lower[i] >= upper[i] {
                 return Err(FieldError {
                     field: format!("limits.joint_max[{i}]"),
-                    value: joint_max[i].to_string(),
-                    limit: format!("greater than limits.joint_min[{i}] = {}", joint_min[i]),
+                    value: upper[i].to_string(),
+                    limit: format!("greater than limits.joint_min[{i}] = {}", lower[i]),
                 });
             }
             in_range(
@@ -101,13 +94,15 @@ impl LimitsRaw {
             }
         }
         Ok(SafetyLimits {
-            joint_min,
-            joint_max,
-            max_velocity: self.max_velocity,
-            max_acceleration: self.max_acceleration,
+            joints: JointLimits {
+                lower,
+                upper,
+                max_velocity: self.max_velocity,
+                max_acceleration: self.max_acceleration,
+            },
             tip_min: self.tip_min,
             tip_max: self.tip_max,
-            tool_length: in_range("limits.tool_length", self.tool_length, 0.0, 0.5)?,
+            tool_length,
         })
     }
 }

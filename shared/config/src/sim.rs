@@ -2,7 +2,9 @@
 //!
 //! Every field has a default, so an empty file is a valid configuration of a UR5e at the
 //! loopback address. Checked bounds: joint values within +-2 pi, speed within the UR5e's
-//! +-180 deg/s, frequencies within 1..=500 Hz.
+//! +-180 deg/s, frequencies within 1..=500 Hz, the servo model's stop factor within 1..=1000
+//! and its deviation bound within 0.01..=2 pi rad (the model is documented in `config/sim.toml`
+//! and `lava_sim::arm`).
 
 use crate::check::{in_range, int_in_range, ipv4, joints};
 use crate::error::FieldError;
@@ -93,6 +95,12 @@ pub struct ArmRaw {
     pub max_acceleration: f64,
     /// Control cycles between a servo target's arrival and the arm acting on it.
     pub servo_delay_cycles: i64,
+    /// A target that would need more than this multiple of `max_speed` from the previous
+    /// target (a jump the servo law cannot follow) is a protective stop.
+    pub target_speed_factor: f64,
+    /// A deviation between the newest servo target and the actual joints above this, rad, is
+    /// a protective stop.
+    pub max_deviation: f64,
 }
 
 impl Default for ArmRaw {
@@ -103,6 +111,8 @@ impl Default for ArmRaw {
             max_speed: PI,
             max_acceleration: 40.0,
             servo_delay_cycles: 2,
+            target_speed_factor: 30.0,
+            max_deviation: 0.5,
         }
     }
 }
@@ -140,6 +150,10 @@ pub struct SimConfig {
     pub max_acceleration: f64,
     /// Servo delay in cycles.
     pub servo_delay_cycles: usize,
+    /// Protective stop on a target needing more than this multiple of `max_speed`.
+    pub target_speed_factor: f64,
+    /// Protective stop on a target-to-actual deviation above this, rad.
+    pub max_deviation: f64,
 }
 
 impl Default for SimConfig {
@@ -183,6 +197,13 @@ impl Validate for SimFile {
             max_acceleration: in_range("arm.max_acceleration", a.max_acceleration, 0.1, 200.0)?,
             servo_delay_cycles: int_in_range("arm.servo_delay_cycles", a.servo_delay_cycles, 0, 50)?
                 as usize,
+            target_speed_factor: in_range(
+                "arm.target_speed_factor",
+                a.target_speed_factor,
+                1.0,
+                1000.0,
+            )?,
+            max_deviation: in_range("arm.max_deviation", a.max_deviation, 0.01, 2.0 * PI)?,
         })
     }
 }

@@ -1,18 +1,19 @@
-//! Configuration of the simulated bowl world (`config/world*.toml`): the bowl, the food in it,
-//! the spoon, the physics step and the measurement thresholds. The wrist camera has its own
-//! section ([`crate::camera`]).
+//! Configuration of the simulated bowl world (`config/world*.toml`): the food in the bowl, the
+//! physics step, the measurement thresholds and the camera's appearance ranges. The bowl, the
+//! spoon and the camera's geometry are the workcell's ([`crate::workcell`]): a world is
+//! validated *in* a workcell ([`WorldFile::validate_in`], [`load_world`]).
 //!
-//! Every field has a default (a 15 cm bowl, 6 cm deep, at `lava-bc`'s default bowl pose, with
-//! 4 cm of cereal). Checked invariants: the bowl's floor is narrower than its rim; the fill
-//! depth is positive and not deeper than the bowl; the food kind is one of [`FoodKind`]; the
-//! chunks fit on the bowl's floor in one layer; every length is positive and bounded.
+//! Every field has a default (4 cm of cereal). Checked invariants: the fill depth is positive
+//! and not deeper than the bowl; the food kind is one of [`FoodKind`]; the chunks fit on the
+//! bowl's floor in one layer; every length is positive and bounded.
 
-use crate::camera::{CameraConfig, CameraRaw};
+use crate::camera::{AppearanceRaw, CameraConfig};
 use crate::check::{in_range, int_in_range};
 use crate::error::FieldError;
 use crate::load::Validate;
+use crate::workcell::WorkcellConfig;
+pub use crate::workcell::{BowlConfig, SpoonConfig};
 use serde::Deserialize;
-use std::f64::consts::PI;
 
 /// The food kinds the paper tests.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -106,46 +107,14 @@ impl PrimitiveClass {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WorldFile {
-    /// `[bowl]`.
-    pub bowl: BowlRaw,
     /// `[food]`.
     pub food: FoodRaw,
-    /// `[spoon]`.
-    pub spoon: SpoonRaw,
     /// `[physics]`.
     pub physics: PhysicsRaw,
     /// `[measure]`.
     pub measure: MeasureRaw,
-    /// `[camera]`.
-    pub camera: CameraRaw,
-}
-
-/// `[bowl]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct BowlRaw {
-    /// Inner diameter at the rim, m.
-    pub diameter: f64,
-    /// Inner diameter of the flat floor, m.
-    pub floor_diameter: f64,
-    /// Inner depth (rim above the inner bottom), m.
-    pub depth: f64,
-    /// Wall thickness, m.
-    pub wall: f64,
-    /// Pose of the inner bottom centre in the robot base frame: x, y, z (m), yaw (rad).
-    pub pose: [f64; 4],
-}
-
-impl Default for BowlRaw {
-    fn default() -> Self {
-        BowlRaw {
-            diameter: 0.15,
-            floor_diameter: 0.11,
-            depth: 0.06,
-            wall: 0.005,
-            pose: [-0.49, -0.13, 0.05, 0.0],
-        }
-    }
+    /// `[camera]`: the appearance ranges (the geometry is the workcell's).
+    pub camera: AppearanceRaw,
 }
 
 /// `[food]` as written.
@@ -182,31 +151,6 @@ impl Default for FoodRaw {
             break_force: 4.0,
             seed: 1,
             chunk_positions: Vec::new(),
-        }
-    }
-}
-
-/// `[spoon]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SpoonRaw {
-    /// Spoon length from the flange to the tip, m (the paper: 0.10).
-    pub length: f64,
-    /// Length of the spoon's dish along the spoon, m.
-    pub dish_length: f64,
-    /// Width of the dish, m.
-    pub dish_width: f64,
-    /// Height of the dish's rim, m.
-    pub dish_rim: f64,
-}
-
-impl Default for SpoonRaw {
-    fn default() -> Self {
-        SpoonRaw {
-            length: 0.10,
-            dish_length: 0.05,
-            dish_width: 0.035,
-            dish_rim: 0.012,
         }
     }
 }
@@ -249,29 +193,6 @@ impl Default for MeasureRaw {
     }
 }
 
-/// The checked bowl.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BowlConfig {
-    /// Inner rim radius, m.
-    pub rim_radius: f64,
-    /// Inner floor radius, m.
-    pub floor_radius: f64,
-    /// Inner depth, m.
-    pub depth: f64,
-    /// Wall thickness, m.
-    pub wall: f64,
-    /// Base-frame x, y, z of the inner bottom centre (m) and yaw (rad).
-    pub pose: [f64; 4],
-}
-
-impl BowlConfig {
-    /// Inner radius at height `z` above the inner bottom (linear flare).
-    pub fn radius_at(&self, z: f64) -> f64 {
-        let s = (z / self.depth).clamp(0.0, 1.0);
-        self.floor_radius + (self.rim_radius - self.floor_radius) * s
-    }
-}
-
 /// The checked food.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FoodConfig {
@@ -291,19 +212,6 @@ pub struct FoodConfig {
     pub seed: u64,
     /// Explicit chunk centres in the bowl frame, or empty.
     pub chunk_positions: Vec<[f64; 2]>,
-}
-
-/// The checked spoon.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpoonConfig {
-    /// Flange to tip, m.
-    pub length: f64,
-    /// Dish length, m.
-    pub dish_length: f64,
-    /// Dish width, m.
-    pub dish_width: f64,
-    /// Dish rim height, m.
-    pub dish_rim: f64,
 }
 
 /// The checked world.
@@ -365,23 +273,6 @@ pub fn chunk_slots(bowl: &BowlConfig, chunk_size: f64) -> Vec<[f64; 2]> {
         }
     }
     slots
-}
-
-fn bowl(b: BowlRaw) -> Result<BowlConfig, FieldError> {
-    let diameter = in_range("bowl.diameter", b.diameter, 0.05, 0.40)?;
-    let floor = in_range("bowl.floor_diameter", b.floor_diameter, 0.02, diameter)?;
-    let depth = in_range("bowl.depth", b.depth, 0.01, 0.20)?;
-    let wall = in_range("bowl.wall", b.wall, 0.002, 0.03)?;
-    for (i, (v, lim)) in b.pose.iter().zip([2.0, 2.0, 2.0, 2.0 * PI]).enumerate() {
-        in_range(&format!("bowl.pose[{i}]"), *v, -lim, lim)?;
-    }
-    Ok(BowlConfig {
-        rim_radius: diameter / 2.0,
-        floor_radius: floor / 2.0,
-        depth,
-        wall,
-        pose: b.pose,
-    })
 }
 
 fn food(f: FoodRaw, bowl: &BowlConfig) -> Result<FoodConfig, FieldError> {
@@ -452,23 +343,15 @@ fn food(f: FoodRaw, bowl: &BowlConfig) -> Result<FoodConfig, FieldError> {
     })
 }
 
-impl Validate for WorldFile {
-    type Checked = WorldConfig;
-
-    fn validate(self) -> Result<WorldConfig, FieldError> {
-        let bowl = bowl(self.bowl)?;
+impl WorldFile {
+    /// Checks every bound, with the bowl, spoon and camera geometry of `workcell`.
+    pub fn validate_in(self, workcell: &WorkcellConfig) -> Result<WorldConfig, FieldError> {
+        let bowl = workcell.bowl;
         let food = food(self.food, &bowl)?;
-        let s = self.spoon;
-        let spoon = SpoonConfig {
-            length: in_range("spoon.length", s.length, 0.03, 0.30)?,
-            dish_length: in_range("spoon.dish_length", s.dish_length, 0.01, 0.10)?,
-            dish_width: in_range("spoon.dish_width", s.dish_width, 0.01, 0.08)?,
-            dish_rim: in_range("spoon.dish_rim", s.dish_rim, 0.0, 0.03)?,
-        };
         Ok(WorldConfig {
             bowl,
             food,
-            spoon,
+            spoon: workcell.spoon,
             dt: in_range("physics.dt", self.physics.dt, 0.0005, 0.01)?,
             solver_iterations: int_in_range(
                 "physics.solver_iterations",
@@ -483,7 +366,29 @@ impl Validate for WorldFile {
                 1.0,
             )?,
             lift_height: in_range("measure.lift_height", self.measure.lift_height, 0.0, 0.5)?,
-            camera: self.camera.validate()?,
+            camera: self.camera.validate(&workcell.camera)?,
         })
     }
+}
+
+impl Validate for WorldFile {
+    type Checked = WorldConfig;
+
+    /// With the default workcell.
+    fn validate(self) -> Result<WorldConfig, FieldError> {
+        self.validate_in(&WorkcellConfig::default())
+    }
+}
+
+/// Loads a world file (or the defaults when `None`) with `workcell`'s geometry.
+pub fn load_world(
+    file: Option<&std::path::Path>,
+    workcell: &WorkcellConfig,
+) -> Result<WorldConfig, crate::ConfigError> {
+    let raw = match file {
+        Some(path) => crate::load::read_raw::<WorldFile>(path)?,
+        None => WorldFile::default(),
+    };
+    let name = file.unwrap_or(std::path::Path::new("(default world)"));
+    raw.validate_in(workcell).map_err(|e| e.in_file(name))
 }

@@ -102,3 +102,43 @@ fn rt_cpu_minus_one_means_not_pinned() {
     let c = from_str::<ControllerFile>("[rt]\ncpu = 1\n", Path::new("c.toml")).unwrap();
     assert_eq!(c.rt.cpu, Some(1));
 }
+
+#[test]
+fn the_shipped_workcell_vision_and_world_files_are_the_defaults() {
+    use lava_config::{VisionFile, WorkcellFile, WorldFile};
+    let dir = config_dir();
+    let workcell = lava_config::from_file::<WorkcellFile>(&dir.join("workcell.toml")).unwrap();
+    assert_eq!(workcell, lava_config::WorkcellConfig::default());
+    let vision = lava_config::from_file::<VisionFile>(&dir.join("vision.toml")).unwrap();
+    assert_eq!(vision, lava_config::VisionConfig::default());
+    let world = lava_config::from_file::<WorldFile>(&dir.join("world.toml")).unwrap();
+    assert_eq!(world, lava_config::WorldConfig::default());
+}
+
+#[test]
+fn controller_and_world_take_their_geometry_from_the_workcell() {
+    use lava_config::{WorkcellConfig, WorkcellFile};
+    let text = "[spoon]\nlength = 0.12\n[observation]\nq = [0.1, -1.5, 1.5, -1.5, -1.5, 0.0]\n";
+    let wc: WorkcellConfig = from_str::<WorkcellFile>(text, Path::new("w.toml")).unwrap();
+    let dir = config_dir();
+    let c = lava_config::load_controller(Some(&dir.join("controller.toml")), &wc).unwrap();
+    assert_eq!(c.limits.tool_length, 0.12);
+    assert_eq!(c.executor.observation_q[0], 0.1);
+    let w = lava_config::load_world(Some(&dir.join("world.toml")), &wc).unwrap();
+    assert_eq!(w.spoon.length, 0.12);
+}
+
+#[test]
+fn a_bad_vision_source_names_its_field() {
+    use lava_config::VisionFile;
+    let err =
+        from_str::<VisionFile>("[camera]\nsource = \"usb\"\n", Path::new("v.toml")).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("camera.source") && text.contains("usb") && text.contains("v4l2"),
+        "{text}"
+    );
+    let err =
+        from_str::<VisionFile>("[camera]\nsource = \"video\"\n", Path::new("v.toml")).unwrap_err();
+    assert!(err.to_string().contains("camera.path"), "{err}");
+}

@@ -6,8 +6,9 @@
 //! * [`dh`] — the DH table ([`DhParameters`], [`UR5E`]) and one-link transforms.
 //! * [`mod@forward`] — flange pose from joint angles ([`forward()`], [`forward_with`]).
 //! * [`inverse`] — the closed-form UR inverse kinematics (up to 8 solutions).
-//! * [`limits`] — joint limits and the `2π` wrap that picks the representative
-//!   of an angle nearest to the current joint value.
+//! * [`limits`] — [`JointLimits`] (position range, speed, acceleration), the target
+//!   check every streamed target passes, and the `2π` wrap that picks the
+//!   representative of an angle nearest to the current joint value.
 //! * [`arm`] — [`Ur5e`]: DH table + tool offset (e.g. a spoon tip) + limits, with
 //!   "nearest solution to the current joints" selection.
 //! * [`error`] — [`IkError`], naming why a pose has no usable solution.
@@ -35,7 +36,7 @@ pub use dh::{DhParameters, UR5E};
 pub use error::IkError;
 pub use forward::{forward, forward_with, joint_frames};
 pub use inverse::{inverse_all, IkSolutions};
-pub use limits::{wrap_nearest, JointLimits};
+pub use limits::{wrap_nearest, JointLimits, JointViolation};
 
 /// Re-exported so users need not name nalgebra's generic types themselves.
 pub use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};

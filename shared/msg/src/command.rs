@@ -19,6 +19,8 @@ pub enum CommandKind {
     DirectScoop = 3,
     /// The bowl is empty: no parameters.
     BowlDone = 4,
+    /// The Fixed Trajectory Scooping baseline's one predefined scoop: no parameters.
+    FixedScoop = 5,
 }
 
 impl CommandKind {
@@ -29,12 +31,21 @@ impl CommandKind {
             2 => Some(CommandKind::Align),
             3 => Some(CommandKind::DirectScoop),
             4 => Some(CommandKind::BowlDone),
+            5 => Some(CommandKind::FixedScoop),
             _ => None,
         }
     }
 }
 
+/// [`PrimitiveCommand::flags`] bit: `bowl` holds the bowl pose vision observed.
+pub const FLAG_BOWL_POSE: u32 = 1;
+
 /// One primitive to run (vision -> controller).
+///
+/// The parameters are in the bowl frame (origin at the inner bottom centre, z up, x along the
+/// bowl's yaw); `bowl` says where that frame is in the robot base frame, as vision saw it in
+/// the frame the decision came from. `lava-vision` always sets it; a command without it (a
+/// test publisher) is planned around the workcell's nominal bowl.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
 pub struct PrimitiveCommand {
@@ -42,10 +53,13 @@ pub struct PrimitiveCommand {
     pub header: Header,
     /// A [`CommandKind`] number.
     pub kind: u32,
-    /// Explicit padding (kept 0).
-    pub reserved: u32,
+    /// Flags: [`FLAG_BOWL_POSE`]; other bits 0.
+    pub flags: u32,
     /// Parameters, metres and radians in the bowl frame (see [`CommandKind`]).
     pub params: [f64; 3],
+    /// Bowl pose in the base frame: x, y, z of the inner bottom centre (m), yaw (rad); valid
+    /// when `flags & FLAG_BOWL_POSE`.
+    pub bowl: [f64; 4],
 }
 
 impl PrimitiveCommand {
@@ -64,6 +78,11 @@ impl PrimitiveCommand {
         Self::new(header, CommandKind::DirectScoop, [depth, 0.0, 0.0])
     }
 
+    /// The fixed-scoop command (the FTS baseline).
+    pub fn fixed_scoop(header: Header) -> Self {
+        Self::new(header, CommandKind::FixedScoop, [0.0; 3])
+    }
+
     /// The bowl-done command.
     pub fn bowl_done(header: Header) -> Self {
         Self::new(header, CommandKind::BowlDone, [0.0; 3])
@@ -74,18 +93,29 @@ impl PrimitiveCommand {
         PrimitiveCommand {
             header,
             kind: HEARTBEAT,
-            reserved: 0,
-            params: [0.0; 3],
+            ..PrimitiveCommand::default()
         }
     }
 
-    /// A command of a known kind.
+    /// A command of a known kind (no bowl pose).
     pub fn new(header: Header, kind: CommandKind, params: [f64; 3]) -> Self {
         PrimitiveCommand {
             header,
             kind: kind as u32,
-            reserved: 0,
             params,
+            ..PrimitiveCommand::default()
         }
+    }
+
+    /// The same command with the bowl pose vision observed (x, y, z, yaw in the base frame).
+    pub fn in_bowl(mut self, bowl: [f64; 4]) -> Self {
+        self.bowl = bowl;
+        self.flags |= FLAG_BOWL_POSE;
+        self
+    }
+
+    /// The bowl pose, if the command carries one.
+    pub fn bowl_pose(&self) -> Option<[f64; 4]> {
+        (self.flags & FLAG_BOWL_POSE != 0).then_some(self.bowl)
     }
 }

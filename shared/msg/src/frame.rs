@@ -1,10 +1,12 @@
-//! [`CameraFrame`]: one wrist-camera colour image with its capture time, camera pose and
-//! (from the simulator) ground truth, as one fixed-size zero-copy payload.
+//! [`CameraFrame`]: one wrist-camera colour image with its capture time, intrinsics and camera
+//! pose, as one fixed-size zero-copy payload: exactly what a real camera (plus the arm's
+//! joints at capture) gives. The simulator's ground truth travels separately
+//! ([`crate::truth::SimTruth`]).
 //!
 //! Invariants: the image is always [`FRAME_WIDTH`] x [`FRAME_HEIGHT`] RGB, row-major, 3 bytes
 //! per pixel, no padding (the D435i colour stream LAVA uses); `width`/`height` repeat the
 //! size so that a reader can check it; the header's `capture_ns` is the camera's exposure time
-//! on `CLOCK_MONOTONIC`. Codes are plain integers: a reader refuses values it does not know.
+//! on `CLOCK_MONOTONIC`.
 
 use crate::header::Header;
 use iceoryx2::prelude::ZeroCopySend;
@@ -15,31 +17,6 @@ pub const FRAME_WIDTH: usize = 640;
 pub const FRAME_HEIGHT: usize = 480;
 /// Bytes of one RGB image.
 pub const FRAME_BYTES: usize = FRAME_WIDTH * FRAME_HEIGHT * 3;
-
-/// `truth.primitive` when no ground truth is known (a real camera).
-pub const PRIMITIVE_UNKNOWN: u32 = 0;
-/// `truth.primitive` of food that takes the wide primitive (chunks, jelly).
-pub const PRIMITIVE_WIDE: u32 = 1;
-/// `truth.primitive` of food that takes the deep primitive (granular, liquid, semi-solid).
-pub const PRIMITIVE_DEEP: u32 = 2;
-
-/// Ground truth of a simulated frame (all zero from a real camera).
-#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[repr(C)]
-pub struct FrameTruth {
-    /// 1 when the fields below are meaningful.
-    pub valid: u32,
-    /// Food kind: 1 + index in `lava_config::FoodKind::ALL` (0 unknown).
-    pub food_kind: u32,
-    /// [`PRIMITIVE_WIDE`], [`PRIMITIVE_DEEP`] or [`PRIMITIVE_UNKNOWN`].
-    pub primitive: u32,
-    /// Chunks in the bowl.
-    pub chunks: u32,
-    /// Food level above the bowl's inner bottom, m (the depth h DepthNet estimates).
-    pub depth_h_m: f64,
-    /// Fraction of the initial food still in the bowl.
-    pub food_left: f64,
-}
 
 /// One colour image.
 #[derive(ZeroCopySend)]
@@ -55,8 +32,6 @@ pub struct CameraFrame {
     pub intrinsics: [f64; 4],
     /// `base_T_camera` at capture, row-major 4x4 (x right, y down, z forward).
     pub camera_pose: [f64; 16],
-    /// Ground truth (simulator only).
-    pub truth: FrameTruth,
     /// RGB pixels, row-major.
     pub rgb: [u8; FRAME_BYTES],
 }
@@ -74,7 +49,6 @@ impl std::fmt::Debug for CameraFrame {
             .field("header", &self.header)
             .field("width", &self.width)
             .field("height", &self.height)
-            .field("truth", &self.truth)
             .finish_non_exhaustive()
     }
 }
@@ -87,6 +61,6 @@ mod tests {
     fn the_payload_is_the_image_plus_a_small_fixed_header() {
         let size = std::mem::size_of::<CameraFrame>();
         assert!(size >= FRAME_BYTES);
-        assert!(size - FRAME_BYTES <= 512, "{size}");
+        assert!(size - FRAME_BYTES <= 256, "{size}");
     }
 }

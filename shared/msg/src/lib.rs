@@ -6,6 +6,9 @@
 //! - [`status`]: [`ControllerStatus`] (controller -> everyone);
 //! - [`telemetry`]: [`TickTelemetry`], one per control tick;
 //! - [`frame`]: [`CameraFrame`], one wrist-camera image (simulator or camera -> vision);
+//! - [`truth`]: [`SimTruth`], the simulator's ground truth of a frame (simulator -> tests and
+//!   evaluation only);
+//! - [`vision_status`]: [`VisionStatus`], what vision is doing (vision -> everyone);
 //! - [`clock`]: `CLOCK_MONOTONIC` nanoseconds;
 //! - [`validate`]: [`validate_command`] and the typed refusal reasons [`CommandRefusal`];
 //! - [`service`]: the service names;
@@ -25,11 +28,15 @@ pub mod ports;
 pub mod service;
 pub mod status;
 pub mod telemetry;
+pub mod truth;
 pub mod validate;
+pub mod vision_status;
 
 pub use command::{CommandKind, PrimitiveCommand};
-pub use frame::{CameraFrame, FrameTruth};
+pub use frame::CameraFrame;
 pub use header::Header;
 pub use status::{ControllerState, ControllerStatus, FaultCode};
 pub use telemetry::TickTelemetry;
+pub use truth::SimTruth;
 pub use validate::{validate_command, CommandLimits, CommandRefusal, ValidCommand};
+pub use vision_status::{VisionError, VisionState, VisionStatus};

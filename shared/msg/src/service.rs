@@ -7,8 +7,15 @@ pub const CONTROLLER_STATUS: &str = "lava/controller/status";
 /// [`crate::TickTelemetry`] from the controller, one per tick.
 pub const TICK_TELEMETRY: &str = "lava/controller/telemetry";
 
+/// [`crate::VisionStatus`] from vision.
+pub const VISION_STATUS: &str = "lava/vision/status";
+
 /// [`crate::CameraFrame`]s from the wrist camera (or the simulator) to vision.
 pub const CAMERA_FRAME: &str = "lava/camera/colour";
+
+/// [`crate::SimTruth`] from the simulator, one per camera frame: for evaluation and tests
+/// only, never read by `lava-vision`.
+pub const SIM_TRUTH: &str = "lava/sim/truth";
 
 /// The service name with a prefix, so that several controllers (tests) can share a machine:
 /// `prefix` empty gives `name` itself.

@@ -74,6 +74,10 @@ pub enum FaultCode {
     SafetyLimit = 5,
     /// A planned trajectory was not ready in time or the planner died.
     Planner = 6,
+    /// The robot sent a package that is not RTDE: the link cannot be trusted.
+    MalformedPackage = 7,
+    /// The RTDE socket did not take a servo package within its tick: controlled stop.
+    SendStalled = 8,
 }
 
 impl FaultCode {
@@ -88,14 +92,17 @@ impl FaultCode {
             ConnectionLost,
             SafetyLimit,
             Planner,
+            MalformedPackage,
+            SendStalled,
         ]
         .into_iter()
         .find(|s| *s as u32 == v)
     }
 }
 
-/// The controller's status, published every few ticks and on every change.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, ZeroCopySend)]
+/// The controller's status, published every few ticks and on every change (of anything but
+/// the header, the overrun count and the joints).
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
 pub struct ControllerStatus {
     /// Sequence and timestamps (capture = the robot state the status reflects).
@@ -119,4 +126,9 @@ pub struct ControllerStatus {
     pub scoops: u64,
     /// Ticks that woke after their next deadline.
     pub overruns: u64,
+    /// When the controller entered `state` (the tick's wake-up, `CLOCK_MONOTONIC` ns).
+    pub state_since_ns: u64,
+    /// The robot's measured joints at `header.capture_ns`, rad (a real camera's pose at
+    /// capture comes from these).
+    pub actual_q: [f64; 6],
 }

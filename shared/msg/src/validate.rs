@@ -26,6 +26,12 @@ pub enum CommandRefusal {
     /// The planner could not plan it.
     #[error("the planner refused the primitive")]
     PlanFailed = 6,
+    /// The bowl pose is not finite or outside the workcell's bowl region.
+    #[error("the bowl pose is outside the workcell's bowl region")]
+    BowlOutsideRegion = 7,
+    /// Unknown flag bits are set.
+    #[error("unknown flag bits are set")]
+    UnknownFlags = 8,
 }
 
 impl CommandRefusal {
@@ -39,6 +45,8 @@ impl CommandRefusal {
             Stale,
             OldSequence,
             PlanFailed,
+            BowlOutsideRegion,
+            UnknownFlags,
         ]
         .into_iter()
         .find(|r| *r as u32 == v)
@@ -58,6 +66,10 @@ pub struct CommandLimits {
     pub max_depth: f64,
     /// Oldest capture accepted, ns before now.
     pub max_age_ns: u64,
+    /// Where a command's bowl may be: x min, y min, x max, y max (m, base frame).
+    pub bowl_region: [f64; 4],
+    /// The bowl plane's height (m) and the largest |z - height| accepted (m).
+    pub bowl_plane: [f64; 2],
 }
 
 impl Default for CommandLimits {
@@ -68,7 +80,22 @@ impl Default for CommandLimits {
             max_push: 0.1,
             max_depth: 0.1,
             max_age_ns: 2_000_000_000,
+            bowl_region: [-2.0, -2.0, 2.0, 2.0],
+            bowl_plane: [0.0, 2.0],
         }
+    }
+}
+
+impl CommandLimits {
+    /// Whether a bowl pose is finite and inside the bowl region.
+    pub fn bowl_ok(&self, bowl: &[f64; 4]) -> bool {
+        let [x0, y0, x1, y1] = self.bowl_region;
+        let [z, tol] = self.bowl_plane;
+        bowl.iter().all(|v| v.is_finite())
+            && (x0..=x1).contains(&bowl[0])
+            && (y0..=y1).contains(&bowl[1])
+            && (bowl[2] - z).abs() <= tol
+            && bowl[3].abs() <= 2.0 * std::f64::consts::PI
     }
 }
 
@@ -81,6 +108,8 @@ pub struct ValidCommand {
     pub kind: CommandKind,
     /// Its parameters.
     pub params: [f64; 3],
+    /// The bowl pose it carried (checked), if any.
+    pub bowl: Option<[f64; 4]>,
 }
 
 /// Checks `cmd` at `now_ns` against `limits`; `last_sequence` is the newest sequence number
@@ -106,7 +135,7 @@ pub fn validate_command(
         CommandKind::WallGuidedScoop => 2,
         CommandKind::Align => 3,
         CommandKind::DirectScoop => 1,
-        CommandKind::BowlDone => 0,
+        CommandKind::BowlDone | CommandKind::FixedScoop => 0,
     };
     let params = cmd.params;
     if params.iter().take(used).any(|p| !p.is_finite()) {
@@ -124,15 +153,23 @@ pub fn validate_command(
                 && within(params[2], 0.0, limits.max_push)
         }
         CommandKind::DirectScoop => within(params[0], 0.0, limits.max_depth),
-        CommandKind::BowlDone => true,
+        CommandKind::BowlDone | CommandKind::FixedScoop => true,
     };
     if !ok {
         return Err(CommandRefusal::OutOfRange);
+    }
+    if cmd.flags & !crate::command::FLAG_BOWL_POSE != 0 {
+        return Err(CommandRefusal::UnknownFlags);
+    }
+    let bowl = cmd.bowl_pose();
+    if bowl.is_some_and(|b| !limits.bowl_ok(&b)) {
+        return Err(CommandRefusal::BowlOutsideRegion);
     }
     Ok(ValidCommand {
         sequence: cmd.header.sequence,
         kind,
         params,
+        bowl,
     })
 }
 
@@ -200,8 +237,40 @@ mod tests {
     }
 
     #[test]
+    fn a_bowl_outside_the_region_or_unknown_flags_are_refused() {
+        let limits = CommandLimits {
+            bowl_region: [-0.56, -0.2, -0.42, -0.06],
+            bowl_plane: [0.05, 0.005],
+            ..CommandLimits::default()
+        };
+        let check = |c: &PrimitiveCommand| validate_command(c, NOW, 3, &limits);
+        let c = PrimitiveCommand::direct_scoop(h(4, NOW), 0.03);
+        assert_eq!(check(&c).unwrap().bowl, None);
+        let inside = c.in_bowl([-0.49, -0.13, 0.05, 0.0]);
+        assert_eq!(
+            check(&inside).unwrap().bowl,
+            Some([-0.49, -0.13, 0.05, 0.0])
+        );
+        for bad in [
+            [-0.30, -0.13, 0.05, 0.0],
+            [-0.49, -0.13, 0.08, 0.0],
+            [-0.49, f64::NAN, 0.05, 0.0],
+            [-0.49, -0.13, 0.05, 9.0],
+        ] {
+            assert_eq!(
+                check(&c.in_bowl(bad)),
+                Err(CommandRefusal::BowlOutsideRegion),
+                "{bad:?}"
+            );
+        }
+        let mut flagged = inside;
+        flagged.flags |= 4;
+        assert_eq!(check(&flagged), Err(CommandRefusal::UnknownFlags));
+    }
+
+    #[test]
     fn wire_numbers_round_trip() {
-        for r in 1..=6 {
+        for r in 1..=8 {
             assert_eq!(CommandRefusal::from_wire(r).map(|x| x as u32), Some(r));
         }
         assert_eq!(CommandRefusal::from_wire(0), None);

@@ -3,7 +3,7 @@
 use thiserror::Error;
 
 /// A byte sequence that is not a valid RTDE package.
-#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
 pub enum DecodeError {
     /// Fewer bytes than a field needs.
     #[error("package truncated: wanted {wanted} more bytes, {left} left")]
@@ -91,7 +91,7 @@ fn printable(kind: u8) -> char {
 }
 
 /// A package that cannot be written.
-#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
 pub enum EncodeError {
     /// The caller's buffer is too small.
     #[error("output buffer too small: need {needed} bytes, have {capacity}")]

@@ -20,16 +20,25 @@
 //! | `S` 83 / `P` 80 | (empty) | `u8` accepted |
 //! | `U` 85 | `u8` recipe id; fields | v2: `u8` recipe id; fields |
 //!
+//! Beside the codec: [`client_session`], the client side of a connection as a sans-IO state
+//! machine (handshake with `now`-driven timeouts, then newest-state reads and input packages);
+//! [`register_protocol`], the command/state register protocol between a
+//! client and the control program on the controller (ur_rtde's numbering, LAVA's program
+//! header), and [`robot_modes`], the controller's mode numbers.
+//!
 //! Names and types are comma-joined ASCII; an unknown name reads `NOT_FOUND`, an input
 //! another client writes reads `IN_USE`. Name lists are at most 2048 bytes.
 
 pub mod client_message;
+pub mod client_session;
 mod cursor;
 pub mod error;
 pub mod field;
 pub mod header;
 mod package;
 pub mod recipe;
+pub mod register_protocol;
+pub mod robot_modes;
 pub mod server_message;
 pub mod stream;
 pub mod text;
@@ -37,6 +46,7 @@ pub mod variables;
 pub mod version;
 
 pub use client_message::ClientMessage;
+pub use client_session::{ClientSession, SessionConfig, SessionEvent};
 pub use error::{DecodeError, EncodeError, RecipeError};
 pub use field::{FieldType, Value};
 pub use header::{split_frame, Frame, PackageType, DEFAULT_MAX_PACKAGE, HEADER_LEN};

@@ -377,3 +377,38 @@ fn split_names_ignores_one_trailing_comma() {
     assert_eq!(split_names("").count(), 0);
     assert_eq!(split_names("a,,b").collect::<Vec<_>>(), ["a", "", "b"]);
 }
+
+#[test]
+fn client_session_handshake_golden_bytes() {
+    let cfg = SessionConfig {
+        outputs: "timestamp".to_owned(),
+        frequency: 500.0,
+        inputs: vec![],
+        step_timeout_ns: 1_000_000_000,
+        start: true,
+    };
+    let mut s = ClientSession::new(cfg, 0);
+    // V: size 5, 'V', version 2.
+    assert_eq!(s.transmit(), &[0x00, 0x05, 0x56, 0x00, 0x02]);
+    s.transmitted(5);
+    // V accepted -> v: size 3, 'v'.
+    s.handle_bytes(1, &[0x00, 0x04, 0x56, 0x01]).unwrap();
+    assert_eq!(s.transmit(), &[0x00, 0x03, 0x76]);
+    s.transmitted(3);
+    // v 5.11.1.108318 -> O: 500.0 Hz as f64, then "timestamp".
+    let mut v = vec![0x00, 0x13, 0x76];
+    for x in [5u32, 11, 1, 108318] {
+        v.extend_from_slice(&x.to_be_bytes());
+    }
+    s.handle_bytes(2, &v).unwrap();
+    let mut want = vec![0x00, 0x14, 0x4f];
+    want.extend_from_slice(&500.0f64.to_be_bytes());
+    want.extend_from_slice(b"timestamp");
+    assert_eq!(s.transmit(), want.as_slice());
+    s.transmitted(want.len());
+    // O reply: recipe 1, DOUBLE -> S: size 3, 'S'.
+    let mut o = vec![0x00, 0x0a, 0x4f, 0x01];
+    o.extend_from_slice(b"DOUBLE");
+    s.handle_bytes(3, &o).unwrap();
+    assert_eq!(s.transmit(), &[0x00, 0x03, 0x53]);
+}

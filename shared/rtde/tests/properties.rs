@@ -163,4 +163,54 @@ proptest! {
         }
         prop_assert_eq!(seen, (0..20).collect::<Vec<u16>>());
     }
+
+    /// Arbitrary bytes, cut anywhere, never make the client session panic: it either keeps
+    /// waiting, answers its handshake, or fails with a decode error and accepts nothing more.
+    #[test]
+    fn the_client_session_survives_arbitrary_bytes(
+        bytes in prop::collection::vec(any::<u8>(), 0..600),
+        cut in 1usize..64,
+    ) {
+        let cfg = SessionConfig {
+            outputs: "timestamp,actual_q".to_owned(),
+            frequency: 500.0,
+            inputs: vec!["input_int_register_0".to_owned()],
+            step_timeout_ns: 1_000_000,
+            start: true,
+        };
+        let mut s = ClientSession::new(cfg, 0);
+        let mut failed = false;
+        for chunk in bytes.chunks(cut) {
+            let r = s.handle_bytes(1, chunk);
+            if failed {
+                prop_assert!(s.is_failed());
+            }
+            failed |= r.is_err();
+            while s.poll_event().is_some() {}
+            let n = s.transmit().len();
+            s.transmitted(n);
+        }
+        s.handle_timeout(u64::MAX);
+        prop_assert!(s.is_failed() || s.is_running() || s.deadline().is_none());
+    }
+
+    /// A program header round-trips for every value in range, and any text either parses
+    /// or is refused (never panics).
+    #[test]
+    fn program_headers_round_trip_and_arbitrary_text_is_refused_or_parsed(
+        period in 0.001f64..0.01,
+        lookahead in 0.03f64..0.2,
+        gain in 100f64..2000.0,
+        periods in 1u32..500,
+        decel in 0.1f64..40.0,
+        text in "\\PC{0,200}",
+    ) {
+        use lava_rtde::register_protocol::ProgramHeader;
+        let h = ProgramHeader { period, lookahead, gain, watchdog_periods: periods, stop_deceleration: decel };
+        let back = ProgramHeader::parse(&h.line()).unwrap();
+        prop_assert!((back.period - period).abs() <= 5e-7 && (back.gain - gain).abs() <= 5e-7);
+        prop_assert_eq!(back.watchdog_periods, periods);
+        let _ = ProgramHeader::parse(&text);
+        let _ = ProgramHeader::parse(&format!("{} {text}", lava_rtde::register_protocol::PROGRAM_MAGIC));
+    }
 }

@@ -97,7 +97,7 @@ fn main() {
     };
     if let Ok(server) = lava_sim::Server::start(sim) {
         let world = scene(FoodKind::Water, 0.055, 0);
-        if let Ok(mut rt) = lava_sim::scene::RealtimeScene::spawn(server.world.clone(), world) {
+        if let Ok(mut rt) = lava_sim::scene::RealtimeScene::spawn(server.robot.clone(), world) {
             let t = Instant::now();
             std::thread::sleep(std::time::Duration::from_secs(3));
             rt.stop();
@@ -105,7 +105,7 @@ fn main() {
             use std::sync::atomic::Ordering::Relaxed;
             let rate = rt.stats.steps.load(Relaxed) as f64 / secs;
             let max_ms = rt.stats.max_step_ns.load(Relaxed) as f64 / 1e6;
-            let robot_ticks = server.world.lock().map(|w| w.robot.tick()).unwrap_or(0);
+            let robot_ticks = server.robot.lock().map(|w| w.robot.tick()).unwrap_or(0);
             let tick_rate = robot_ticks as f64 / secs;
             println!(
                 "real time: physics {rate:.0} steps/s (max step {max_ms:.2} ms), RTDE ticker {tick_rate:.0} ticks/s"

@@ -5,8 +5,8 @@
 //! exist only in the simulator, for tests: `sim stats` (counters as `key=value` pairs) and
 //! `sim protective stop` (injects a protective stop).
 
-use crate::robot::{RUNTIME_PLAYING, SAFETY_PROTECTIVE_STOP};
-use crate::world::World;
+use crate::shared_robot::SharedRobot;
+use lava_rtde::robot_modes::{RUNTIME_PLAYING, SAFETY_MODE_PROTECTIVE_STOP};
 
 /// The greeting sent on connect.
 pub const GREETING: &str = "Connected: Universal Robots Dashboard Server";
@@ -28,8 +28,8 @@ fn line(text: impl Into<String>) -> Reply {
 }
 
 /// Answers one command line.
-pub fn answer(command: &str, world: &mut World) -> Reply {
-    let robot = &mut world.robot;
+pub fn answer(command: &str, shared: &mut SharedRobot) -> Reply {
+    let robot = &mut shared.robot;
     let [major, minor, bugfix, build] = robot.config().version;
     let cmd = command.trim();
     match cmd {
@@ -42,7 +42,7 @@ pub fn answer(command: &str, world: &mut World) -> Reply {
         "is in remote control" => line("true"),
         "robotmode" => line("Robotmode: RUNNING"),
         "safetymode" | "safetystatus" => {
-            let word = if robot.safety_mode() == SAFETY_PROTECTIVE_STOP {
+            let word = if robot.safety_mode() == SAFETY_MODE_PROTECTIVE_STOP {
                 "PROTECTIVE_STOP"
             } else {
                 "NORMAL"

@@ -29,6 +29,9 @@ enum Command {
         /// Bowl world and camera configuration (TOML); defaults apply without one.
         #[arg(long)]
         world: Option<PathBuf>,
+        /// The workcell (bowl, spoon, camera geometry; TOML); defaults apply without one.
+        #[arg(long)]
+        workcell: Option<PathBuf>,
         /// Serve the arm only: no bowl world, no camera.
         #[arg(long, conflicts_with = "world")]
         no_world: bool,
@@ -38,6 +41,9 @@ enum Command {
         /// iceoryx2 service of the camera frames.
         #[arg(long, default_value = lava_msg::service::CAMERA_FRAME)]
         camera_service: String,
+        /// iceoryx2 service of each frame's ground truth (simulator only; "" for none).
+        #[arg(long, default_value = lava_msg::service::SIM_TRUTH)]
+        truth_service: String,
         /// Seed of the camera's appearance (colours, light, noise).
         #[arg(long, default_value_t = 1)]
         camera_seed: u64,
@@ -59,6 +65,9 @@ enum Command {
         /// World configuration (TOML); defaults apply without one.
         #[arg(long)]
         world: Option<PathBuf>,
+        /// The workcell (TOML); defaults apply without one.
+        #[arg(long)]
+        workcell: Option<PathBuf>,
     },
     /// Render one image of each food kind, plain and with its masks drawn over it.
     RenderDocs {
@@ -68,14 +77,19 @@ enum Command {
         /// World configuration (TOML); defaults apply without one.
         #[arg(long)]
         world: Option<PathBuf>,
+        /// The workcell (TOML); defaults apply without one.
+        #[arg(long)]
+        workcell: Option<PathBuf>,
     },
 }
 
-fn world_config(path: &Option<PathBuf>) -> anyhow::Result<lava_config::WorldConfig> {
-    Ok(match path {
-        Some(p) => lava_config::from_file::<lava_config::WorldFile>(p)?,
-        None => lava_config::WorldConfig::default(),
-    })
+fn world_config(
+    world: &Option<PathBuf>,
+    workcell: &Option<PathBuf>,
+) -> anyhow::Result<lava_config::WorldConfig> {
+    let workcell =
+        lava_config::from_file_or_default::<lava_config::WorkcellFile>(workcell.as_deref())?;
+    Ok(lava_config::load_world(world.as_deref(), &workcell)?)
 }
 
 fn main() -> anyhow::Result<()> {
@@ -93,11 +107,12 @@ fn main() -> anyhow::Result<()> {
             seed,
             out,
             world,
+            workcell,
         } => {
             let task = lava_sim::dataset::Task::parse(&task).with_context(|| {
                 format!("unknown task {task:?}: scoopnet, targetnet or depthnet")
             })?;
-            let cfg = world_config(&world)?;
+            let cfg = world_config(&world, &workcell)?;
             let report = lava_sim::dataset::write_dataset(&cfg, task, n, seed, &out, true)?;
             println!(
                 "{}: {} images, {} labels in {}",
@@ -108,8 +123,12 @@ fn main() -> anyhow::Result<()> {
             );
             Ok(())
         }
-        Command::RenderDocs { out, world } => {
-            let cfg = world_config(&world)?;
+        Command::RenderDocs {
+            out,
+            world,
+            workcell,
+        } => {
+            let cfg = world_config(&world, &workcell)?;
             for file in lava_sim::dataset::docs::render_docs(&cfg, &out)? {
                 println!("{}", file.display());
             }
@@ -119,9 +138,11 @@ fn main() -> anyhow::Result<()> {
             config,
             bind,
             world,
+            workcell,
             no_world,
             camera_hz,
             camera_service,
+            truth_service,
             camera_seed,
         } => {
             let mut cfg = match &config {
@@ -137,17 +158,18 @@ fn main() -> anyhow::Result<()> {
             let _scene = if no_world {
                 None
             } else {
-                let wcfg = world_config(&world)?;
+                let wcfg = world_config(&world, &workcell)?;
                 let bowl = lava_sim::scene::BowlWorld::new(&wcfg)
                     .context("cannot build the bowl world")?;
-                let scene = lava_sim::scene::RealtimeScene::spawn(server.world.clone(), bowl)
+                let scene = lava_sim::scene::RealtimeScene::spawn(server.robot.clone(), bowl)
                     .context("cannot start the physics thread")?;
                 let feed = lava_sim::camera::feed::CameraFeed::spawn(
-                    server.world.clone(),
+                    server.robot.clone(),
                     scene.world.clone(),
                     lava_sim::camera::feed::FeedSettings {
                         camera: wcfg.camera.clone(),
                         service: camera_service.clone(),
+                        truth_service: (!truth_service.is_empty()).then(|| truth_service.clone()),
                         rate_hz: camera_hz,
                         seed: camera_seed,
                     },

@@ -7,38 +7,26 @@
 //! ticks, two robots produce identical states.
 //!
 //! Invariants: a servo target reaches the arm only if it passed [`Arm::check_target`]; a
-//! refused one puts the robot in protective stop (safety mode 3), which only
+//! refused one, or a joint deviating too far from its target ([`Arm::step`]), puts the robot
+//! in protective stop (safety mode 3), which only
 //! [`Robot::unlock_protective_stop`] clears; the program runs (runtime state 2) only after a
 //! recognised script was loaded and while the robot is not protective-stopped.
 
-use crate::arm::{Arm, TargetViolation, JOINTS};
-use crate::program::{cmd, state, ProgramKind, ScriptRefusal};
+use crate::arm::{Arm, ServoLaw, TargetViolation};
+use crate::program::{ProgramKind, ScriptRefusal};
 use crate::registers::Registers;
 use lava_config::SimConfig;
+use lava_rtde::register_protocol::{
+    cmd, state, ServoJ, ARGUMENT_REGISTER, COMMAND_REGISTER, STATE_REGISTER,
+};
+use lava_rtde::robot_modes::{
+    ROBOT_MODE_RUNNING, ROBOT_STATUS_POWER_ON, ROBOT_STATUS_PROGRAM_RUNNING, RUNTIME_PLAYING,
+    RUNTIME_STOPPED, SAFETY_MODE_NORMAL, SAFETY_MODE_PROTECTIVE_STOP, SAFETY_STATUS_NORMAL,
+    SAFETY_STATUS_PROTECTIVE_STOPPED,
+};
 
-/// `robot_mode` RUNNING.
-pub const ROBOT_MODE_RUNNING: i32 = 7;
-/// `safety_mode` NORMAL.
-pub const SAFETY_NORMAL: i32 = 1;
-/// `safety_mode` PROTECTIVE_STOP.
-pub const SAFETY_PROTECTIVE_STOP: i32 = 3;
-/// `runtime_state` STOPPED.
-pub const RUNTIME_STOPPED: u32 = 1;
-/// `runtime_state` PLAYING.
-pub const RUNTIME_PLAYING: u32 = 2;
-
-/// One servoj target as a client sent it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ServoTarget {
-    /// Joint target, rad.
-    pub q: [f64; JOINTS],
-    /// servoj `t`, s.
-    pub t: f64,
-    /// Lookahead time, s.
-    pub lookahead: f64,
-    /// Gain.
-    pub gain: f64,
-}
+/// One servoj target as a client sent it (the register protocol's command).
+pub type ServoTarget = ServoJ;
 
 /// Targets that can arrive within one period (more are dropped and counted). A loaded host
 /// can stall the simulator's clock for tens of milliseconds while a client keeps streaming;
@@ -84,8 +72,7 @@ pub struct Robot {
     pub registers: Registers,
     safety_mode: i32,
     program: Option<Running>,
-    queue: [ServoTarget; QUEUE],
-    queued: usize,
+    queue: heapless::Vec<ServoTarget, QUEUE>,
     counters: Counters,
     last_violation: Option<TargetViolation>,
 }
@@ -94,21 +81,14 @@ impl Robot {
     /// A robot at home, running, safety normal, no program.
     pub fn new(cfg: SimConfig) -> Robot {
         let arm = Arm::new(&cfg);
-        let idle = ServoTarget {
-            q: cfg.home_q,
-            t: cfg.period_s,
-            lookahead: 0.1,
-            gain: 300.0,
-        };
         Robot {
             cfg,
             tick: 0,
             arm,
             registers: Registers::default(),
-            safety_mode: SAFETY_NORMAL,
+            safety_mode: SAFETY_MODE_NORMAL,
             program: None,
-            queue: [idle; QUEUE],
-            queued: 0,
+            queue: heapless::Vec::new(),
             counters: Counters::default(),
             last_violation: None,
         }
@@ -158,16 +138,20 @@ impl Robot {
     pub fn last_violation(&self) -> Option<TargetViolation> {
         self.last_violation
     }
-    /// `robot_status_bits`: bit 0 power on, bit 1 program running.
+    /// `robot_status_bits`: power on, and program running while a program runs.
     pub fn robot_status_bits(&self) -> u32 {
-        1 | (u32::from(self.program.is_some()) << 1)
-    }
-    /// `safety_status_bits`: bit 0 normal, bit 2 protective stopped.
-    pub fn safety_status_bits(&self) -> u32 {
-        if self.safety_mode == SAFETY_PROTECTIVE_STOP {
-            1 << 2
+        if self.program.is_some() {
+            ROBOT_STATUS_POWER_ON | ROBOT_STATUS_PROGRAM_RUNNING
         } else {
-            1
+            ROBOT_STATUS_POWER_ON
+        }
+    }
+    /// `safety_status_bits`: normal, or protective stopped.
+    pub fn safety_status_bits(&self) -> u32 {
+        if self.safety_mode == SAFETY_MODE_PROTECTIVE_STOP {
+            SAFETY_STATUS_PROTECTIVE_STOPPED
+        } else {
+            SAFETY_STATUS_NORMAL
         }
     }
 
@@ -181,14 +165,12 @@ impl Robot {
                 return Err(e);
             }
         };
-        if self.safety_mode != SAFETY_NORMAL {
+        if self.safety_mode != SAFETY_MODE_NORMAL {
             self.counters.scripts_refused += 1;
-            return Err(ScriptRefusal::Unknown {
-                start: "(the robot is in protective stop: unlock it first)".to_owned(),
-            });
+            return Err(ScriptRefusal::ProtectiveStop);
         }
         let watchdog_ticks = match kind {
-            ProgramKind::Lava(p) => Some(u64::from(p.watchdog_periods)),
+            ProgramKind::Lava(h) => Some(u64::from(h.watchdog_periods)),
             ProgramKind::UrRtde => None,
         };
         self.program = Some(Running {
@@ -196,8 +178,8 @@ impl Robot {
             awaiting_clear: false,
             watchdog_ticks,
         });
-        self.registers.int_written_at[0] = self.tick;
-        self.registers.output.int[0] = state::READY;
+        self.registers.int_written_at[COMMAND_REGISTER] = self.tick;
+        self.registers.output.int[STATE_REGISTER] = state::READY;
         self.counters.programs_started += 1;
         Ok(kind)
     }
@@ -207,63 +189,67 @@ impl Robot {
         if self.program.take().is_some() {
             self.arm.stop(self.stop_deceleration());
         }
-        self.queued = 0;
+        self.queue.clear();
     }
 
     /// Puts the robot in protective stop: the program ends, the arm brakes.
     pub fn protective_stop(&mut self, why: Option<TargetViolation>) {
-        self.safety_mode = SAFETY_PROTECTIVE_STOP;
+        self.safety_mode = SAFETY_MODE_PROTECTIVE_STOP;
         self.last_violation = why.or(self.last_violation);
         self.counters.protective_stops += 1;
         self.program = None;
-        self.queued = 0;
+        self.queue.clear();
         self.arm.stop(self.cfg.max_acceleration);
     }
 
     /// Dashboard `unlock protective stop`.
     pub fn unlock_protective_stop(&mut self) {
-        self.safety_mode = SAFETY_NORMAL;
+        self.safety_mode = SAFETY_MODE_NORMAL;
     }
 
-    /// An input package wrote `input_int_register_0` (the watchdog's variable).
+    /// An input package wrote the command register (the watchdog's variable).
     pub fn note_command_written(&mut self) {
-        self.registers.int_written_at[0] = self.tick;
+        self.registers.int_written_at[COMMAND_REGISTER] = self.tick;
     }
 
     /// Queues a servoj target that arrived in an input package; the program checks and applies
     /// it in order on its next pass.
     pub fn queue_servo_target(&mut self, target: ServoTarget) {
         self.counters.targets += 1;
-        match self.queue.get_mut(self.queued) {
-            Some(slot) => {
-                *slot = target;
-                self.queued += 1;
-            }
-            None => self.counters.targets_dropped += 1,
+        if self.queue.push(target).is_err() {
+            self.counters.targets_dropped += 1;
         }
     }
 
-    /// Advances one control period: program pass, then arm dynamics.
+    /// Advances one control period: program pass, then arm dynamics. A joint that falls
+    /// too far behind its servo target protective-stops the robot.
     pub fn step(&mut self) {
         self.tick += 1;
         self.program_pass();
-        self.arm.step();
+        if let Err(v) = self.arm.step() {
+            self.counters.violations += 1;
+            self.protective_stop(Some(v));
+        }
     }
 
     fn stop_deceleration(&self) -> f64 {
         match self.program.map(|p| p.kind) {
-            Some(ProgramKind::Lava(p)) => p.stop_deceleration,
+            Some(ProgramKind::Lava(h)) => h.stop_deceleration,
             _ => 4.0,
         }
     }
 
     fn program_pass(&mut self) {
         let Some(mut running) = self.program else {
-            self.queued = 0;
+            self.queue.clear();
             return;
         };
         if let Some(ticks) = running.watchdog_ticks {
-            if self.tick.saturating_sub(self.registers.int_written_at[0]) > ticks {
+            if self
+                .tick
+                .saturating_sub(self.registers.int_written_at[COMMAND_REGISTER])
+                > ticks
+            {
                 self.counters.watchdog_stops += 1;
                 self.stop_program();
                 return;
@@ -274,51 +260,59 @@ impl Robot {
         if self.program.is_none() {
             return;
         }
-        let command = self.registers.input.int[0];
+        let command = self.registers.input.int[COMMAND_REGISTER];
         let input = &self.registers.input;
         let out = &mut self.registers.output;
         match command {
             cmd::NONE => {
                 running.awaiting_clear = false;
-                out.int[0] = state::READY;
+                out.int[STATE_REGISTER] = state::READY;
             }
             cmd::STOP_SCRIPT => {
                 self.stop_program();
                 return;
             }
-            c if cmd::STREAMING.contains(&c) => out.int[0] = state::READY,
+            c if cmd::STREAMING.contains(&c) => out.int[STATE_REGISTER] = state::READY,
             _ if running.awaiting_clear => {}
             cmd::SERVO_STOP => {
-                self.arm.stop(input.double[0]);
+                self.arm.stop(input.double[ARGUMENT_REGISTER]);
                 running.awaiting_clear = true;
-                out.int[0] = state::DONE;
+                out.int[STATE_REGISTER] = state::DONE;
             }
             cmd::SET_WATCHDOG => {
-                let f = input.double[0];
+                let f = input.double[ARGUMENT_REGISTER];
                 running.watchdog_ticks = (f.is_finite() && f > 0.0)
                     .then(|| (1.0 / (f * self.cfg.period_s)).ceil() as u64);
                 running.awaiting_clear = true;
-                out.int[0] = state::DONE;
+                out.int[STATE_REGISTER] = state::DONE;
             }
             _ => {
                 // A command this simulator does not emulate completes at once.
                 running.awaiting_clear = true;
-                out.int[0] = state::DONE;
+                out.int[STATE_REGISTER] = state::DONE;
             }
         }
         self.program = Some(running);
     }
 
     fn apply_servo_queue(&mut self) {
-        let queued = std::mem::take(&mut self.queued);
-        let queue = self.queue;
-        for target in queue.iter().take(queued) {
-            if let Err(v) = self.arm.check_target(&target.q, target.t) {
+        let kind = self.program.map(|p| p.kind);
+        for i in 0..self.queue.len() {
+            let Some(target) = self.queue.get(i).copied() else {
+                break;
+            };
+            // LAVA's program servoes with its header's numbers; ur_rtde's takes each command's.
+            let (t, law) = match kind {
+                Some(ProgramKind::Lava(h)) => (h.period, ServoLaw::new(h.gain, h.lookahead)),
+                _ => (target.t, ServoLaw::new(target.gain, target.lookahead)),
+            };
+            if let Err(v) = self.arm.check_target(&target.q, t) {
                 self.counters.violations += 1;
                 self.protective_stop(Some(v));
                 return;
             }
-            self.arm.servo(target.q, target.t, target.lookahead);
+            self.arm.servo(target.q, law);
         }
+        self.queue.clear();
     }
 }

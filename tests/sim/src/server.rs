@@ -1,5 +1,5 @@
 //! The simulator's sockets: RTDE (30004), dashboard (29999) and the two script ports
-//! (30002, 30003), each connection on its own thread, all sharing one [`World`].
+//! (30002, 30003), each connection on its own thread, all sharing one [`SharedRobot`].
 //!
 //! RTDE connections wake on every tick of the [`ticker`](crate::ticker), drain what the client
 //! sent, answer it, and stream a data package when one is due. A client that breaks the
@@ -10,8 +10,8 @@
 use crate::dashboard;
 use crate::program;
 use crate::session::{ConnId, Session, SessionError};
+use crate::shared_robot::SharedRobot;
 use crate::ticker::{self, TickSignal};
-use crate::world::World;
 use lava_config::SimConfig;
 use lava_rtde::{
     clip_to_field, MessageLevel, ProtocolVersion, ServerMessage, StreamBuffer, TextMessage,
@@ -32,14 +32,14 @@ const MAX_BACKLOG: usize = 1 << 20;
 #[derive(Debug)]
 pub struct Server {
     /// The shared state.
-    pub world: Arc<Mutex<World>>,
+    pub robot: Arc<Mutex<SharedRobot>>,
     stop: Arc<AtomicBool>,
     /// Addresses actually bound: RTDE, dashboard, secondary, real-time.
     pub addrs: [SocketAddr; 4],
 }
 
 struct Shared {
-    world: Arc<Mutex<World>>,
+    robot: Arc<Mutex<SharedRobot>>,
     signal: Arc<TickSignal>,
     stop: Arc<AtomicBool>,
     next_id: AtomicU64,
@@ -65,10 +65,10 @@ impl Server {
         ];
         let period = Duration::from_secs_f64(cfg.period_s);
         let max_rtde_clients = cfg.max_rtde_clients;
-        let world = Arc::new(Mutex::new(World::new(crate::robot::Robot::new(cfg))));
+        let robot = Arc::new(Mutex::new(SharedRobot::new(crate::robot::Robot::new(cfg))));
         let stop = Arc::new(AtomicBool::new(false));
         let shared = Arc::new(Shared {
-            world: world.clone(),
+            robot: robot.clone(),
             signal: Arc::new(TickSignal::default()),
             stop: stop.clone(),
             next_id: AtomicU64::new(1),
@@ -76,7 +76,7 @@ impl Server {
             max_rtde_clients,
         });
         {
-            let (w, s, st) = (world.clone(), shared.signal.clone(), stop.clone());
+            let (w, s, st) = (robot.clone(), shared.signal.clone(), stop.clone());
             std::thread::Builder::new()
                 .name("sim-ticker".into())
                 .spawn(move || ticker::run(w, s, period, st))?;
@@ -86,7 +86,7 @@ impl Server {
         accept_loop(dash, shared.clone(), "dashboard", serve_dashboard)?;
         accept_loop(secondary, shared.clone(), "secondary", serve_script)?;
         accept_loop(realtime, shared, "realtime", serve_script)?;
-        Ok(Server { world, stop, addrs })
+        Ok(Server { robot, stop, addrs })
     }
 
     /// Stops the clock (connections end with the process).
@@ -180,7 +180,7 @@ fn serve_rtde(mut stream: TcpStream, id: ConnId, shared: &Shared) -> io::Result<
     }
     let mut session = Session::new(id);
     let result = rtde_loop(&mut stream, &mut session, shared, &mut out);
-    if let Ok(mut w) = shared.world.lock() {
+    if let Ok(mut w) = shared.robot.lock() {
         session.release(&mut w);
     }
     shared.rtde_clients.fetch_sub(1, Ordering::SeqCst);
@@ -231,9 +231,9 @@ fn rtde_loop(
         if tick > seen_tick {
             seen_tick = tick;
             let w = shared
-                .world
+                .robot
                 .lock()
-                .map_err(|_| io::Error::other("world lock poisoned"))?;
+                .map_err(|_| io::Error::other("robot lock poisoned"))?;
             if let Err(e) = session.pack_state(&w.robot, out) {
                 drop(w);
                 return Err(refuse(stream, session.version(), &e.to_string(), out));
@@ -273,7 +273,7 @@ fn handle_frames(
         };
         let len = frame.len;
         {
-            let mut w = shared.world.lock().map_err(|_| {
+            let mut w = shared.robot.lock().map_err(|_| {
                 SessionError::Malformed(lava_rtde::DecodeError::Truncated { wanted: 0, left: 0 })
             })?;
             session.handle(frame, &mut w, out)?;
@@ -290,9 +290,9 @@ fn serve_dashboard(stream: TcpStream, _id: ConnId, shared: &Shared) -> io::Resul
         let line = line?;
         let reply = {
             let mut w = shared
-                .world
+                .robot
                 .lock()
-                .map_err(|_| io::Error::other("world lock poisoned"))?;
+                .map_err(|_| io::Error::other("robot lock poisoned"))?;
             dashboard::answer(&line, &mut w)
         };
         writeln!(writer, "{}", reply.line)?;
@@ -322,9 +322,9 @@ fn serve_script(mut stream: TcpStream, id: ConnId, shared: &Shared) -> io::Resul
         }
         let result = {
             let mut w = shared
-                .world
+                .robot
                 .lock()
-                .map_err(|_| io::Error::other("world lock poisoned"))?;
+                .map_err(|_| io::Error::other("robot lock poisoned"))?;
             w.robot.load_script(&script)
         };
         match result {

@@ -9,8 +9,9 @@
 
 use crate::outputs::{self, Source};
 use crate::registers::{self, RegisterRef};
-use crate::robot::{Robot, ServoTarget};
-use crate::world::World;
+use crate::robot::Robot;
+use crate::shared_robot::SharedRobot;
+use lava_rtde::register_protocol::{cmd, ServoJ, COMMAND_REGISTER};
 use lava_rtde::{
     split_names, variables, ClientMessage, ControllerVersion, DecodeError, EncodeError, Frame,
     ProtocolVersion, Recipe, ServerMessage, Value,
@@ -106,13 +107,13 @@ impl Session {
     pub fn handle(
         &mut self,
         frame: Frame<'_>,
-        world: &mut World,
+        shared: &mut SharedRobot,
         out: &mut Vec<u8>,
     ) -> Result<(), SessionError> {
         let msg = ClientMessage::decode(frame.kind, frame.payload, self.version)?;
         match msg {
             ClientMessage::RequestProtocolVersion { version } => {
-                let max = world.robot.config().max_protocol_version;
+                let max = shared.robot.config().max_protocol_version;
                 let accepted = match ProtocolVersion::from_number(version) {
                     Some(v) if version <= max => {
                         self.version = v;
@@ -123,7 +124,7 @@ impl Session {
                 self.reply(ServerMessage::ProtocolVersionAccepted(accepted), out)
             }
             ClientMessage::GetUrcontrolVersion => {
-                let [major, minor, bugfix, build] = world.robot.config().version;
+                let [major, minor, bugfix, build] = shared.robot.config().version;
                 let v = ControllerVersion {
                     major,
                     minor,
@@ -142,9 +143,9 @@ impl Session {
                 Ok(())
             }
             ClientMessage::SetupOutputs { frequency, names } => {
-                self.setup_outputs(frequency, names, world, out)
+                self.setup_outputs(frequency, names, shared, out)
             }
-            ClientMessage::SetupInputs { names } => self.setup_inputs(names, world, out),
+            ClientMessage::SetupInputs { names } => self.setup_inputs(names, shared, out),
             ClientMessage::Start => {
                 self.started = !self.output_failed;
                 self.reply(ServerMessage::Start(self.started), out)
@@ -154,7 +155,7 @@ impl Session {
                 self.reply(ServerMessage::Pause(true), out)
             }
             ClientMessage::Data { recipe_id, payload } => {
-                self.apply_input(recipe_id, payload, &mut world.robot)
+                self.apply_input(recipe_id, payload, &mut shared.robot)
             }
         }
     }
@@ -178,8 +179,8 @@ impl Session {
     }
 
     /// Releases this connection's inputs (on close).
-    pub fn release(&self, world: &mut World) {
-        world.input_owners.retain(|_, owner| *owner != self.id);
+    pub fn release(&self, shared: &mut SharedRobot) {
+        shared.input_owners.retain(|_, owner| *owner != self.id);
     }
 
     fn reply(&self, msg: ServerMessage<'_>, out: &mut Vec<u8>) -> Result<(), SessionError> {
@@ -194,13 +195,13 @@ impl Session {
         &mut self,
         frequency: Option<f64>,
         names: &str,
-        world: &World,
+        shared: &SharedRobot,
         out: &mut Vec<u8>,
     ) -> Result<(), SessionError> {
         if self.started {
             return Err(SessionError::SetupWhileStarted("setup outputs"));
         }
-        let period = world.robot.config().period_s;
+        let period = shared.robot.config().period_s;
         let f = frequency.unwrap_or(1.0 / period);
         if !(f.is_finite() && f > 0.0 && f <= 500.0) {
             return Err(SessionError::BadFrequency(f));
@@ -242,7 +243,7 @@ impl Session {
     fn setup_inputs(
         &mut self,
         names: &str,
-        world: &mut World,
+        shared: &mut SharedRobot,
         out: &mut Vec<u8>,
     ) -> Result<(), SessionError> {
         if self.started {
@@ -256,7 +257,7 @@ impl Session {
             if !types.is_empty() {
                 types.push(',');
             }
-            let owner = world.input_owners.get(name).copied();
+            let owner = shared.input_owners.get(name).copied();
             match variables::lookup(name).filter(|i| i.writable) {
                 None => {
                     ok = false;
@@ -279,9 +280,9 @@ impl Session {
         let mut recipe_id = 0;
         if ok {
             for name in split_names(names) {
-                world.input_owners.insert(name.to_owned(), self.id);
+                shared.input_owners.insert(name.to_owned(), self.id);
             }
-            let holds_command = sinks.contains(&Sink::Register(RegisterRef::Int(0)));
+            let holds_command = sinks.contains(&Sink::Register(RegisterRef::Int(COMMAND_REGISTER)));
             recipe_id = u8::try_from(self.inputs.len() + 1).unwrap_or(0);
             self.inputs.push(InputRecipe {
                 recipe: Recipe::new(Some(recipe_id), fields),
@@ -326,15 +327,11 @@ impl Session {
             }
         }
         if input.holds_command {
-            let (command, d) = (bank.int[0], bank.double);
+            let servoj = (bank.int[COMMAND_REGISTER] == cmd::SERVOJ)
+                .then(|| ServoJ::from_doubles(&bank.double));
             robot.note_command_written();
-            if command == crate::program::cmd::SERVOJ {
-                robot.queue_servo_target(ServoTarget {
-                    q: [d[0], d[1], d[2], d[3], d[4], d[5]],
-                    t: d[8],
-                    lookahead: d[9],
-                    gain: d[10],
-                });
+            if let Some(target) = servoj {
+                robot.queue_servo_target(target);
             }
         }
         Ok(())

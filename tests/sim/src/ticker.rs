@@ -1,7 +1,7 @@
 //! The wall-clock driver of the simulation: steps the robot once per period at absolute
 //! deadlines and wakes the connections that stream state.
 
-use crate::world::World;
+use crate::shared_robot::SharedRobot;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
@@ -41,7 +41,7 @@ impl TickSignal {
 /// the next deadline in the future, as a real controller's would not, but a simulator must
 /// not step twice in a row to catch up.
 pub fn run(
-    world: Arc<Mutex<World>>,
+    shared: Arc<Mutex<SharedRobot>>,
     signal: Arc<TickSignal>,
     period: Duration,
     stop: Arc<AtomicBool>,
@@ -52,7 +52,7 @@ pub fn run(
         if next > now {
             std::thread::sleep(next - now);
         }
-        let tick = match world.lock() {
+        let tick = match shared.lock() {
             Ok(mut w) => {
                 w.robot.step();
                 w.robot.tick()

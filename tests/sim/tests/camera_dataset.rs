@@ -45,6 +45,14 @@ fn targetnet_writes_coco_with_masks_and_is_deterministic() {
     let bowls = anns.iter().filter(|a| a["category_id"] == 1).count();
     assert_eq!(bowls, 3, "{anns:?}");
     assert!(anns.iter().any(|a| a["category_id"] != 1));
+    // Jelly is one region per image, never one annotation per cube.
+    for img in 1..=3u64 {
+        let jelly = anns
+            .iter()
+            .filter(|a| a["image_id"] == img && a["category_id"] == 4)
+            .count();
+        assert!(jelly <= 1, "image {img}: {jelly} jelly annotations");
+    }
     for ann in anns {
         let counts = ann["segmentation"]["counts"].as_array().unwrap();
         let total: u64 = counts.iter().map(|c| c.as_u64().unwrap()).sum();

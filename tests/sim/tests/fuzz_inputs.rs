@@ -4,7 +4,7 @@
 use lava_config::SimConfig;
 use lava_rtde::{split_frame, StreamBuffer, DEFAULT_MAX_PACKAGE};
 use lava_sim::session::Session;
-use lava_sim::world::World;
+use lava_sim::shared_robot::SharedRobot;
 use lava_sim::{dashboard, program, registers, Robot};
 use proptest::prelude::*;
 
@@ -16,7 +16,7 @@ proptest! {
         prefix in prop::collection::vec(any::<u8>(), 0..64),
         bytes in prop::collection::vec(any::<u8>(), 0..512),
     ) {
-        let mut world = World::new(Robot::new(SimConfig::default()));
+        let mut world = SharedRobot::new(Robot::new(SimConfig::default()));
         let mut session = Session::new(1);
         // Start from a negotiated, set-up session half of the time, so data packages reach
         // the input path.
@@ -47,14 +47,15 @@ proptest! {
 
     #[test]
     fn arbitrary_dashboard_lines_get_one_reply_line(line in "\\PC{0,120}") {
-        let mut world = World::new(Robot::new(SimConfig::default()));
+        let mut world = SharedRobot::new(Robot::new(SimConfig::default()));
         let reply = dashboard::answer(&line, &mut world);
         prop_assert!(!reply.line.contains('\n'));
     }
 
     #[test]
     fn arbitrary_scripts_are_recognised_or_refused(text in "\\PC{0,400}", header in prop::bool::ANY) {
-        let script = if header { format!("{}\n{text}\nend\n", program::LAVA_HEADER) } else { text };
+        let magic = lava_rtde::register_protocol::PROGRAM_MAGIC;
+        let script = if header { format!("{magic}{text}\nend\n") } else { text };
         let mut robot = Robot::new(SimConfig::default());
         let _ = program::is_complete(&script);
         let _ = robot.load_script(&script);

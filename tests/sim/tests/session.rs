@@ -4,12 +4,12 @@
 use lava_config::SimConfig;
 use lava_rtde::*;
 use lava_sim::session::{Session, SessionError};
-use lava_sim::world::World;
+use lava_sim::shared_robot::SharedRobot;
 use lava_sim::Robot;
 
 fn send(
     session: &mut Session,
-    world: &mut World,
+    world: &mut SharedRobot,
     msg: ClientMessage<'_>,
 ) -> Result<Vec<u8>, SessionError> {
     let mut buf = [0u8; 4096];
@@ -27,7 +27,7 @@ fn reply(bytes: &[u8], v: ProtocolVersion) -> ServerMessage<'_> {
     ServerMessage::decode(f.kind, f.payload, v).unwrap()
 }
 
-fn negotiated(id: u64, world: &mut World) -> Session {
+fn negotiated(id: u64, world: &mut SharedRobot) -> Session {
     let mut s = Session::new(id);
     let out = send(
         &mut s,
@@ -44,7 +44,7 @@ fn negotiated(id: u64, world: &mut World) -> Session {
 
 #[test]
 fn input_recipe_ids_count_up_per_connection_and_in_use_is_per_owner() {
-    let mut world = World::new(Robot::new(SimConfig::default()));
+    let mut world = SharedRobot::new(Robot::new(SimConfig::default()));
     let mut a = negotiated(1, &mut world);
     for expected in 1..=3u8 {
         let out = send(
@@ -113,7 +113,7 @@ fn input_recipe_ids_count_up_per_connection_and_in_use_is_per_owner() {
 
 #[test]
 fn outputs_answer_real_types_no_entry_for_a_trailing_comma_and_stream_after_start() {
-    let mut world = World::new(Robot::new(SimConfig::default()));
+    let mut world = SharedRobot::new(Robot::new(SimConfig::default()));
     let mut s = negotiated(1, &mut world);
     let names = "timestamp,actual_q,robot_mode,runtime_state,joint_mode,output_int_register_0,";
     let out = send(
@@ -152,7 +152,7 @@ fn outputs_answer_real_types_no_entry_for_a_trailing_comma_and_stream_after_star
 
 #[test]
 fn an_unknown_output_is_not_found_and_start_is_refused() {
-    let mut world = World::new(Robot::new(SimConfig::default()));
+    let mut world = SharedRobot::new(Robot::new(SimConfig::default()));
     let mut s = negotiated(1, &mut world);
     let out = send(
         &mut s,
@@ -176,7 +176,7 @@ fn an_unknown_output_is_not_found_and_start_is_refused() {
 
 #[test]
 fn protocol_errors_are_session_errors() {
-    let mut world = World::new(Robot::new(SimConfig::default()));
+    let mut world = SharedRobot::new(Robot::new(SimConfig::default()));
     let mut s = negotiated(1, &mut world);
     let err = send(
         &mut s,

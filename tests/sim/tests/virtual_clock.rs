@@ -1,16 +1,22 @@
-//! The simulated robot on a virtual clock: dynamics, limits, protective stop, the register
-//! protocol and determinism, with no sockets and no wall clock.
+//! The simulated robot on a virtual clock: the servo law (lag against lookahead and gain,
+//! clamping at 180 deg/s, the protective-stop criterion), limits, the register protocol and
+//! determinism, with no sockets and no wall clock.
 
 use lava_config::SimConfig;
-use lava_sim::arm::TargetViolation;
-use lava_sim::program::{cmd, ProgramKind};
-use lava_sim::robot::{
-    ServoTarget, RUNTIME_PLAYING, RUNTIME_STOPPED, SAFETY_NORMAL, SAFETY_PROTECTIVE_STOP,
+use lava_kinematics::JointViolation;
+use lava_rtde::register_protocol::cmd;
+use lava_rtde::robot_modes::{
+    RUNTIME_PLAYING, RUNTIME_STOPPED, SAFETY_MODE_NORMAL as SAFETY_NORMAL,
+    SAFETY_MODE_PROTECTIVE_STOP as SAFETY_PROTECTIVE_STOP,
 };
+use lava_sim::arm::TargetViolation;
+use lava_sim::program::ProgramKind;
+use lava_sim::robot::ServoTarget;
 use lava_sim::Robot;
 use proptest::prelude::*;
 
-const LAVA_SCRIPT: &str = "# lava-control-program v1\ndef lava_control():\n  global LAVA_PERIOD = 0.002\n  global LAVA_LOOKAHEAD = 0.1\n  global LAVA_GAIN = 300\n  global LAVA_WATCHDOG_PERIODS = 25\n  global LAVA_STOP_DECELERATION = 4.0\nend\n";
+/// A LAVA control program: its header is all the simulator reads.
+const LAVA_SCRIPT: &str = "# lava-control-program v1 period=0.002000 lookahead=0.100000 gain=300.000000 watchdog_periods=25 stop_deceleration=4.000000\ndef lava_control():\nend\n";
 
 fn running_robot() -> Robot {
     let mut r = Robot::new(SimConfig::default());
@@ -22,17 +28,40 @@ fn running_robot() -> Robot {
     r
 }
 
-/// One control period in which the client sends a servoj target.
+/// A robot running ur_rtde's control script, which servoes with each command's own gain and
+/// lookahead time.
+fn ur_rtde_robot() -> Robot {
+    let mut r = Robot::new(SimConfig::default());
+    assert_eq!(
+        r.load_script("def rtde_control():\n  textmsg(1)\nend\n"),
+        Ok(ProgramKind::UrRtde)
+    );
+    r
+}
+
+/// One control period in which the client sends a servoj target (gain 300).
 fn servo_tick(r: &mut Robot, q: [f64; 6], lookahead: f64) {
+    servo_tick_with(r, q, lookahead, 300.0);
+}
+
+/// One control period in which the client sends a servoj target.
+fn servo_tick_with(r: &mut Robot, q: [f64; 6], lookahead: f64, gain: f64) {
     r.registers.input.int[0] = cmd::SERVOJ;
     r.note_command_written();
     r.queue_servo_target(ServoTarget {
         q,
         t: 0.002,
         lookahead,
-        gain: 300.0,
+        gain,
     });
     r.step();
+}
+
+/// `ticks` periods holding the target `q`.
+fn hold(r: &mut Robot, q: [f64; 6], lookahead: f64, ticks: usize) {
+    for _ in 0..ticks {
+        servo_tick(r, q, lookahead);
+    }
 }
 
 /// Streams a smooth ramp on joint 0 and returns (targets, actual) per tick.
@@ -73,7 +102,7 @@ fn lag_ticks(targets: &[f64], actual: &[f64], from: usize) -> usize {
 #[test]
 fn the_arm_lags_one_lookahead_time_plus_the_delay_cycles() {
     for lookahead in [0.05, 0.1, 0.2] {
-        let mut r = running_robot();
+        let mut r = ur_rtde_robot();
         let (targets, actual) = ramp(&mut r, 2500, lookahead);
         let lag = lag_ticks(&targets, &actual, 1500);
         let expected = (lookahead / 0.002) as usize + SimConfig::default().servo_delay_cycles;
@@ -86,17 +115,20 @@ fn the_arm_lags_one_lookahead_time_plus_the_delay_cycles() {
 }
 
 #[test]
-fn a_target_needing_too_much_speed_protective_stops_and_only_unlock_clears_it() {
+fn a_jump_servoj_cannot_follow_protective_stops_and_only_unlock_clears_it() {
     let mut r = running_robot();
     let mut q = r.arm().q();
-    q[1] += 0.01; // 5 rad/s in one period
+    q[1] += 1.5; // 750 rad/s in one period
     servo_tick(&mut r, q, 0.1);
     assert_eq!(r.safety_mode(), SAFETY_PROTECTIVE_STOP);
     assert_eq!(r.runtime_state(), RUNTIME_STOPPED);
     assert!(
         matches!(
             r.last_violation(),
-            Some(TargetViolation::Speed { joint: 1, .. })
+            Some(TargetViolation::Refused(JointViolation::Velocity {
+                joint: 1,
+                ..
+            }))
         ),
         "{:?}",
         r.last_violation()
@@ -120,25 +152,179 @@ fn a_target_needing_too_much_speed_protective_stops_and_only_unlock_clears_it() 
 }
 
 #[test]
-fn acceleration_nan_and_position_limits_are_checked_too() {
+fn the_stop_criterion_is_the_jump_speed_factor_times_the_joint_speed_limit() {
+    let cfg = SimConfig::default();
+    let limit = cfg.max_speed * cfg.target_speed_factor * 0.002;
+    for (jump, stops) in [(0.98 * limit, false), (1.02 * limit, true)] {
+        let mut r = running_robot();
+        let mut q = r.arm().q();
+        q[2] += jump;
+        servo_tick(&mut r, q, 0.1);
+        assert_eq!(
+            r.safety_mode() == SAFETY_PROTECTIVE_STOP,
+            stops,
+            "a jump of {jump:.4} rad (limit {limit:.4}): {:?}",
+            r.last_violation()
+        );
+        if !stops {
+            hold(&mut r, q, 0.1, 500);
+            assert!((r.arm().q()[2] - q[2]).abs() < 1e-3, "the jump is followed");
+        }
+    }
+}
+
+#[test]
+fn a_deviation_above_the_bound_protective_stops() {
+    // A 4 rad/s ramp: the arm follows at 180 deg/s and falls further behind each period.
+    let cfg = SimConfig::default();
     let mut r = running_robot();
     let q0 = r.arm().q();
-    // 1 rad/s from rest in one period: 500 rad/s^2.
-    let mut q = q0;
-    q[0] += 0.002;
-    servo_tick(&mut r, q, 0.1);
-    assert!(matches!(
-        r.last_violation(),
-        Some(TargetViolation::Acceleration { joint: 0, .. })
-    ));
+    let mut stopped_at = None;
+    for k in 1..=2000 {
+        let mut q = q0;
+        q[0] += 4.0 * 0.002 * k as f64;
+        servo_tick(&mut r, q, 0.1);
+        if r.safety_mode() == SAFETY_PROTECTIVE_STOP {
+            stopped_at = Some((k, q[0] - r.arm().q()[0]));
+            break;
+        }
+    }
+    let (k, lag) = stopped_at.expect("no protective stop for a stream faster than the arm");
+    assert!(
+        matches!(
+            r.last_violation(),
+            Some(TargetViolation::Deviation { joint: 0, .. })
+        ),
+        "{:?}",
+        r.last_violation()
+    );
+    assert!(
+        (lag - cfg.max_deviation).abs() < 0.02,
+        "stopped at tick {k} with a lag of {lag:.4} rad"
+    );
+}
 
+#[test]
+fn joint_speed_is_clamped_at_180_deg_per_s() {
+    let cfg = SimConfig::default();
     let mut r = running_robot();
+    let q0 = r.arm().q();
+    let mut peak: f64 = 0.0;
+    for k in 1..=150 {
+        // A 3.5 rad/s ramp (above 180 deg/s) for 0.3 s: the arm runs at its limit.
+        let mut q = q0;
+        q[0] += 3.5 * 0.002 * k as f64;
+        servo_tick(&mut r, q, 0.05);
+        peak = peak.max(r.arm().qd()[0].abs());
+    }
+    assert_eq!(r.safety_mode(), SAFETY_NORMAL);
+    assert_eq!(
+        peak, cfg.max_speed,
+        "the joint speed saturates at the limit"
+    );
+    assert!((r.arm().qd()[0] - std::f64::consts::PI).abs() < 1e-12);
+}
+
+/// ur_rtde's README servoj example: 0.001 rad per 2 ms period on joints 0 and 1, from rest.
+#[test]
+fn a_velocity_step_is_followed_one_lookahead_behind() {
+    let mut r = running_robot();
+    let q0 = r.arm().q();
+    let mut lags = Vec::new();
+    for k in 1..=1000 {
+        let mut q = q0;
+        q[0] += 0.001 * k as f64;
+        q[1] += 0.001 * k as f64;
+        servo_tick(&mut r, q, 0.1);
+        lags.push(q[0] - r.arm().q()[0]);
+    }
+    assert_eq!(r.safety_mode(), SAFETY_NORMAL);
+    assert_eq!(r.counters().violations, 0);
+    let moved = r.arm().q()[1] - q0[1];
+    assert!((0.9..=1.0).contains(&moved), "joint 1 moved {moved:.4} rad");
+    // 0.5 rad/s times (lookahead + 2 delay cycles) = 0.052 rad.
+    let lag = lags[lags.len() - 1];
+    assert!((lag - 0.052).abs() < 0.003, "lag {lag:.4} rad");
+}
+
+/// A sine started at full speed (0.3 rad, 0.5 Hz: 0.94 rad/s at t = 0), then a held target.
+#[test]
+fn a_sine_started_at_full_speed_is_followed_and_a_held_target_settles() {
+    let mut r = running_robot();
+    let q0 = r.arm().q();
+    let w = std::f64::consts::PI;
+    let mut q = q0;
+    for k in 1..=1500 {
+        q = q0;
+        q[0] += 0.3 * (w * 0.002 * k as f64).sin();
+        servo_tick(&mut r, q, 0.1);
+        assert_eq!(r.safety_mode(), SAFETY_NORMAL, "stopped at tick {k}");
+    }
+    hold(&mut r, q, 0.1, 500);
+    assert!((r.arm().q()[0] - q[0]).abs() < 0.01);
+}
+
+/// Tracking error of the README servoj stream for a servo law.
+fn tracking_error(gain: f64, lookahead: f64) -> f64 {
+    let mut r = ur_rtde_robot();
+    let q0 = r.arm().q();
+    let mut worst: f64 = 0.0;
+    for k in 1..=1000 {
+        let mut q = q0;
+        q[0] += 0.3 * (std::f64::consts::PI * 0.002 * k as f64).sin();
+        servo_tick_with(&mut r, q, lookahead, gain);
+        worst = worst.max((q[0] - r.arm().q()[0]).abs());
+    }
+    assert_eq!(r.safety_mode(), SAFETY_NORMAL);
+    worst
+}
+
+#[test]
+fn a_higher_gain_and_a_shorter_lookahead_track_closer() {
+    let default = tracking_error(300.0, 0.1);
+    let tight = tracking_error(1000.0, 0.05);
+    assert!(
+        tight < 0.6 * default,
+        "gain 1000 / lookahead 0.05: {tight:.4} rad, defaults: {default:.4} rad"
+    );
+    // The gain alone matters too: the lag of a ramp is the lookahead, but the transient
+    // of a velocity step settles faster with a higher gain.
+    assert!(tracking_error(1000.0, 0.1) < tracking_error(300.0, 0.1));
+}
+
+#[test]
+fn gain_and_lookahead_are_honoured_per_command_within_servoj_ranges() {
+    let mut r = ur_rtde_robot();
+    let q = r.arm().q();
+    servo_tick_with(&mut r, q, 0.05, 1200.0);
+    let law = r.arm().servo_law().unwrap();
+    assert_eq!((law.gain, law.lookahead), (1200.0, 0.05));
+    servo_tick_with(&mut r, q, 0.5, 5.0);
+    let law = r.arm().servo_law().unwrap();
+    assert_eq!((law.gain, law.lookahead), (100.0, 0.2));
+}
+
+#[test]
+fn lavas_program_servoes_with_its_headers_numbers_whatever_the_registers_say() {
+    let mut r = running_robot();
+    let q = r.arm().q();
+    servo_tick_with(&mut r, q, 0.05, 1200.0);
+    let law = r.arm().servo_law().unwrap();
+    assert_eq!((law.gain, law.lookahead), (300.0, 0.1));
+}
+
+#[test]
+fn a_nan_or_a_target_beyond_the_joint_limit_is_refused() {
+    let mut r = running_robot();
+    let q0 = r.arm().q();
     let mut q = q0;
     q[4] = f64::NAN;
     servo_tick(&mut r, q, 0.1);
     assert!(matches!(
         r.last_violation(),
-        Some(TargetViolation::NotFinite { joint: 4 })
+        Some(TargetViolation::Refused(JointViolation::NotFinite {
+            joint: 4
+        }))
     ));
 
     let cfg = SimConfig {
@@ -150,7 +336,10 @@ fn acceleration_nan_and_position_limits_are_checked_too() {
     servo_tick(&mut r, [6.2834, 0.0, 0.0, 0.0, 0.0, 0.0], 0.1);
     assert!(matches!(
         r.last_violation(),
-        Some(TargetViolation::Position { joint: 0, .. })
+        Some(TargetViolation::Refused(JointViolation::Position {
+            joint: 0,
+            ..
+        }))
     ));
 }
 
@@ -217,14 +406,19 @@ fn scripts_are_recognised_or_refused_with_a_reason() {
         .load_script("def wave():\n  movej([0,0,0,0,0,0])\nend\n")
         .unwrap_err();
     assert!(err.to_string().contains("def wave()"), "{err}");
-    let bad = LAVA_SCRIPT.replace("LAVA_GAIN = 300", "LAVA_GAIN = 9000");
+    let bad = LAVA_SCRIPT.replace("gain=300.000000", "gain=9000");
     let err = r.load_script(&bad).unwrap_err();
     assert!(
-        err.to_string().contains("LAVA_GAIN") && err.to_string().contains("9000"),
+        err.to_string().contains("gain") && err.to_string().contains("9000"),
         "{err}"
     );
+    // The body is not read: only the header decides (numbers in the body are not parsed).
+    let body_only =
+        "# lava-control-program v1\ndef lava_control():\n  global LAVA_GAIN = 300\nend\n";
+    let err = r.load_script(body_only).unwrap_err();
+    assert!(err.to_string().contains("period is missing"), "{err}");
     assert_eq!(r.runtime_state(), RUNTIME_STOPPED);
-    assert_eq!(r.counters().scripts_refused, 2);
+    assert_eq!(r.counters().scripts_refused, 3);
 }
 
 /// Tick, q, qd, safety mode, runtime state.

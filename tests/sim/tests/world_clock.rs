@@ -3,12 +3,14 @@
 
 use lava_config::{FoodKind, SimConfig, WorldConfig};
 use lava_kinematics::Ur5e;
-use lava_sim::program::{cmd, ProgramKind};
+use lava_rtde::register_protocol::cmd;
+use lava_sim::program::ProgramKind;
 use lava_sim::robot::ServoTarget;
 use lava_sim::scene::{BowlWorld, SceneDriver};
 use lava_sim::Robot;
 
-const LAVA_SCRIPT: &str = "# lava-control-program v1\ndef lava_control():\n  global LAVA_PERIOD = 0.002\n  global LAVA_LOOKAHEAD = 0.1\n  global LAVA_GAIN = 300\n  global LAVA_WATCHDOG_PERIODS = 25\n  global LAVA_STOP_DECELERATION = 4.0\nend\n";
+/// A LAVA control program: its header is all the simulator reads.
+const LAVA_SCRIPT: &str = "# lava-control-program v1 period=0.002000 lookahead=0.100000 gain=300.000000 watchdog_periods=25 stop_deceleration=4.000000\ndef lava_control():\nend\n";
 
 #[test]
 fn the_spoon_follows_the_arm_on_the_virtual_clock() {

@@ -19,7 +19,7 @@ fn the_physics_thread_steps_beside_the_server_and_poses_the_spoon_from_its_arm()
     wcfg.food.kind = FoodKind::Tofu;
     wcfg.food.chunks = 2;
     let mut rt =
-        RealtimeScene::spawn(server.world.clone(), BowlWorld::new(&wcfg).unwrap()).unwrap();
+        RealtimeScene::spawn(server.robot.clone(), BowlWorld::new(&wcfg).unwrap()).unwrap();
     // Wait (without a deadline on speed) until the thread has stepped a little.
     for _ in 0..500 {
         if rt.stats.steps.load(Ordering::Relaxed) >= 20 {
@@ -30,7 +30,7 @@ fn the_physics_thread_steps_beside_the_server_and_poses_the_spoon_from_its_arm()
     rt.stop();
     let steps = rt.stats.steps.load(Ordering::Relaxed);
     assert!(steps >= 20, "the physics thread took {steps} steps");
-    let q = server.world.lock().unwrap().robot.arm().q();
+    let q = server.robot.lock().unwrap().robot.arm().q();
     let w = rt.world.lock().unwrap();
     assert_eq!(w.steps(), steps);
     let want = w.tip_pose(&q);

@@ -209,6 +209,8 @@ pub struct Watch {
     pub last: Option<ControllerStatus>,
     /// Every distinct state seen, in order.
     pub states: Vec<u32>,
+    /// Every status received.
+    pub history: Vec<ControllerStatus>,
     /// Every telemetry record received.
     pub ticks: Vec<TickTelemetry>,
 }
@@ -236,6 +238,7 @@ impl Watch {
             telemetry,
             last: None,
             states: Vec::new(),
+            history: Vec::new(),
             ticks: Vec::new(),
         }
     }
@@ -247,6 +250,7 @@ impl Watch {
             if self.states.last() != Some(&s.state) {
                 self.states.push(s.state);
             }
+            self.history.push(s);
             self.last = Some(s);
         }
         while let Ok(Some(t)) = self.telemetry.receive() {

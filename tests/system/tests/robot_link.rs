@@ -196,18 +196,18 @@ fn dropped_connection_is_a_typed_error_not_a_hang() {
     let started = Instant::now();
     let err = loop {
         let q = link.rtde.state().actual_q;
-        let step = link
-            .rtde
-            .poll()
-            .and_then(|_| {
-                link.rtde.send_servo(&ServoCommand {
-                    q,
-                    t: 0.002,
-                    lookahead: 0.1,
-                    gain: 300.0,
-                })
-            })
-            .and_then(|_| link.rtde.check_fresh(Instant::now(), cfg.robot.stale_after));
+        let step = (|| -> Result<(), LinkError> {
+            link.rtde.poll()?;
+            link.rtde.send_servo(&ServoCommand {
+                q,
+                t: 0.002,
+                lookahead: 0.1,
+                gain: 300.0,
+            })?;
+            link.rtde
+                .check_fresh(Instant::now(), cfg.robot.stale_after)?;
+            Ok(())
+        })();
         if let Err(e) = step {
             break e;
         }
@@ -240,12 +240,12 @@ fn connecting_to_nothing_is_a_connect_error() {
 }
 
 #[test]
-fn a_target_beyond_the_speed_limit_protective_stops_until_unlocked() {
+fn a_jump_servoj_cannot_follow_protective_stops_until_unlocked() {
     let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 106), &[]);
     let cfg = config(sim.host);
     let mut link = RobotLink::open(&cfg).expect("open link");
     let mut q = link.rtde.state().actual_q;
-    q[2] += 0.05; // 0.05 rad in 2 ms = 25 rad/s
+    q[2] += 1.5; // 1.5 rad in 2 ms = 750 rad/s: no servo law follows that
     link.rtde
         .send_servo(&ServoCommand {
             q,

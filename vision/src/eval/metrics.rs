@@ -2,14 +2,12 @@
 //! * ScoopNet accuracy: the decision (deep if `p_deep >= threshold`) equals the label;
 //! * DepthNet bin accuracy: the card's bin nearest the estimate equals the configured fill
 //!   depth; MAE: |estimate - measured level h|;
-//! * TargetNet chunk detection: the fraction of ground-truth tofu and fruit instances (of at
-//!   least [`MIN_CHUNK_AREA_PX`] visible pixels: slivers between soup droplets do not count) that
-//!   some detected chunk (any class but background and bowl, score >= the card's threshold)
-//!   overlaps with mask IoU >= 0.5 at 640 x 480; the mean IoU of those matches; the bowl IoU
-//!   of the best bowl detection per image (0 when none).
+//! * TargetNet: chunk and jelly-region precision, recall and F1 from a one-to-one matching at
+//!   mask IoU >= 0.5 (ground-truth chunks of at least [`MIN_CHUNK_AREA_PX`] visible pixels
+//!   count: slivers between soup droplets do not), the mean IoU of the matches, the bowl IoU;
+//!   defined in [`super::targetnet`], the matching in [`super::matching`].
 //!
-//! Owns [`Counts`], [`mask_iou`] and the per-network tallies. Invariants: a ratio of nothing is
-//! 0, never NaN.
+//! Owns [`Counts`], [`Mean`] and [`mask_iou`]. Invariants: a ratio of nothing is 0, never NaN.
 
 /// Smallest visible chunk that counts as a ground-truth instance, px of the 640 x 480 frame.
 pub const MIN_CHUNK_AREA_PX: usize = 50;
@@ -78,10 +76,7 @@ impl Mean {
     }
 }
 
-/// Whether a class name is a food chunk (not the background or the bowl).
-pub fn is_chunk(class: &str) -> bool {
-    class != "background" && class != "bowl" && class != "jelly"
-}
+pub use super::targetnet::is_chunk;
 
 #[cfg(test)]
 mod tests {

@@ -6,16 +6,19 @@
 //! once; an image that cannot be read or run stops the evaluation with an error that names it.
 
 pub mod dataset;
+pub mod matching;
 pub mod metrics;
 pub mod record;
+pub mod targetnet;
 
 use crate::nets::{InferError, LazyNetworks};
 use crate::preprocess::{FrameError, Image};
 use crate::runtime::ModelLoadError;
 use dataset::{Dataset, DatasetError};
-use metrics::{is_chunk, mask_iou, Counts, Mean, MIN_CHUNK_AREA_PX};
+use metrics::{Counts, Mean};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
+use targetnet::{ClassFigures, ImageTruth, TargetTally};
 use thiserror::Error;
 
 /// An evaluation that could not finish.
@@ -62,18 +65,44 @@ pub enum EvalReport {
         /// Mean absolute error against the measured level, m.
         mae_m: f64,
     },
-    /// TargetNet.
+    /// TargetNet (definitions: [`targetnet`]).
     TargetNet {
         /// Images.
         images: usize,
-        /// Ground-truth chunk instances.
+        /// The card's score threshold the detections passed.
+        score_threshold: f32,
+        /// Counted ground-truth chunk instances (tofu, fruit).
         chunks: usize,
-        /// Fraction of them detected at mask IoU >= 0.5.
-        chunk_detection: f64,
-        /// Mean mask IoU of the detected ones.
+        /// Chunk detections matched one to one at mask IoU >= 0.5.
+        chunk_true_positives: usize,
+        /// Chunk detections matched to nothing.
+        chunk_false_positives: usize,
+        /// tp / (tp + fp).
+        chunk_precision: f64,
+        /// tp / chunks.
+        chunk_recall: f64,
+        /// Harmonic mean of the two.
+        chunk_f1: f64,
+        /// Chunks matched by a detection of their own class, over the chunks.
+        chunk_recall_same_class: f64,
+        /// Per chunk class.
+        per_class: Vec<ClassFigures>,
+        /// Mean mask IoU of the matched chunks.
         matched_iou: f64,
-        /// Mean best bowl mask IoU.
+        /// Mean bowl mask IoU of the highest-scoring bowl detection.
         bowl_iou: f64,
+        /// Ground-truth jelly regions (one per jelly bowl).
+        jelly_regions: usize,
+        /// Jelly detections matched to a region.
+        jelly_true_positives: usize,
+        /// Jelly detections matched to nothing.
+        jelly_false_positives: usize,
+        /// Jelly precision.
+        jelly_precision: f64,
+        /// Jelly recall.
+        jelly_recall: f64,
+        /// Mean best IoU of the jelly regions (0 where none is detected).
+        jelly_region_iou: f64,
     },
 }
 
@@ -83,7 +112,10 @@ impl EvalReport {
         match self {
             EvalReport::ScoopNet {
                 images, accuracy, ..
-            } => format!("scoopnet: accuracy {:.1} % over {images} images", accuracy * 100.0),
+            } => format!(
+                "scoopnet: accuracy {:.1} % over {images} images",
+                accuracy * 100.0
+            ),
             EvalReport::DepthNet {
                 images,
                 bin_accuracy,
@@ -96,15 +128,44 @@ impl EvalReport {
             EvalReport::TargetNet {
                 images,
                 chunks,
-                chunk_detection,
+                chunk_precision,
+                chunk_recall,
+                chunk_f1,
+                per_class,
                 matched_iou,
                 bowl_iou,
-            } => format!(
-                "targetnet: chunk instances detected {:.1} % of {chunks} over {images} images, mask IoU {:.3}, bowl IoU {:.3}",
-                chunk_detection * 100.0,
-                matched_iou,
-                bowl_iou
-            ),
+                jelly_regions,
+                jelly_precision,
+                jelly_recall,
+                jelly_region_iou,
+                ..
+            } => {
+                let mut s = format!(
+                    "targetnet: chunks (one-to-one, mask IoU >= 0.5) precision {:.1} % recall {:.1} % F1 {:.3} over {chunks} chunks in {images} images, matched IoU {:.3}, bowl IoU {:.3}",
+                    chunk_precision * 100.0,
+                    chunk_recall * 100.0,
+                    chunk_f1,
+                    matched_iou,
+                    bowl_iou
+                );
+                for c in per_class {
+                    s += &format!(
+                        "; {} precision {:.1} % recall {:.1} % ({} of {})",
+                        c.class,
+                        c.precision * 100.0,
+                        c.recall * 100.0,
+                        c.found,
+                        c.truth
+                    );
+                }
+                s += &format!(
+                    "; jelly region precision {:.1} % recall {:.1} % of {jelly_regions}, IoU {:.3}",
+                    jelly_precision * 100.0,
+                    jelly_recall * 100.0,
+                    jelly_region_iou
+                );
+                s
+            }
         }
     }
 }
@@ -175,43 +236,39 @@ pub fn evaluate(
             }
         }
         Dataset::TargetNet(samples) => {
-            let mut found = Counts::default();
-            let mut iou = Mean::default();
-            let mut bowl = Mean::default();
+            let mut tally = TargetTally::default();
             let net = nets.targetnet()?;
+            let score_threshold = net.score_threshold();
             for s in &samples {
                 let img = Image::read(&s.image)?;
                 let dets = net.detect(&img).map_err(infer(&s.image))?;
-                for t in &s.instances {
-                    if t.class == "bowl" {
-                        let best = dets
-                            .iter()
-                            .filter(|d| d.class == "bowl")
-                            .map(|d| mask_iou(&d.mask, &t.mask))
-                            .fold(0.0, f64::max);
-                        bowl.add(best);
-                    } else if is_chunk(&t.class)
-                        && t.mask.iter().filter(|m| **m).count() >= MIN_CHUNK_AREA_PX
-                    {
-                        let best = dets
-                            .iter()
-                            .filter(|d| is_chunk(&d.class))
-                            .map(|d| mask_iou(&d.mask, &t.mask))
-                            .fold(0.0, f64::max);
-                        found.add(best >= 0.5);
-                        if best >= 0.5 {
-                            iou.add(best);
-                        }
-                    }
-                }
+                tally.add(
+                    &dets,
+                    ImageTruth {
+                        instances: &s.instances,
+                    },
+                );
                 bar.inc(1);
             }
             EvalReport::TargetNet {
-                images: samples.len(),
-                chunks: found.total,
-                chunk_detection: found.ratio(),
-                matched_iou: iou.value(),
-                bowl_iou: bowl.value(),
+                images: tally.images,
+                score_threshold,
+                chunks: tally.chunks.truth,
+                chunk_true_positives: tally.chunks.tp,
+                chunk_false_positives: tally.chunks.fp,
+                chunk_precision: tally.chunks.precision(),
+                chunk_recall: tally.chunks.recall(),
+                chunk_f1: tally.chunks.f1(),
+                chunk_recall_same_class: tally.recall_same_class(),
+                per_class: tally.per_class(),
+                matched_iou: tally.matched_iou(),
+                bowl_iou: tally.bowl_iou(),
+                jelly_regions: tally.jelly.truth,
+                jelly_true_positives: tally.jelly.tp,
+                jelly_false_positives: tally.jelly.fp,
+                jelly_precision: tally.jelly.precision(),
+                jelly_recall: tally.jelly.recall(),
+                jelly_region_iou: tally.jelly_region_iou(),
             }
         }
     };

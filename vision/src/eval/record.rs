@@ -48,14 +48,39 @@ fn table(r: &EvalReport, dataset: &Path, command: &str) -> String {
         }
         EvalReport::TargetNet {
             images,
+            score_threshold,
             chunks,
-            chunk_detection,
+            chunk_true_positives,
+            chunk_false_positives,
+            chunk_precision,
+            chunk_recall,
+            chunk_f1,
+            chunk_recall_same_class,
+            per_class,
             matched_iou,
             bowl_iou,
+            jelly_regions,
+            jelly_true_positives,
+            jelly_false_positives,
+            jelly_precision,
+            jelly_recall,
+            jelly_region_iou,
         } => {
             let _ = writeln!(
                 t,
-                "images = {images}\nchunks = {chunks}\nchunk_detection = {chunk_detection:.4}\nmatched_mask_iou = {matched_iou:.4}\nbowl_mask_iou = {bowl_iou:.4}"
+                "matching = \"one to one at mask IoU >= 0.5, greedy by descending score (640x480)\"\nimages = {images}\nscore_threshold = {score_threshold}\nchunks = {chunks}\nchunk_true_positives = {chunk_true_positives}\nchunk_false_positives = {chunk_false_positives}\nchunk_precision = {chunk_precision:.4}\nchunk_recall = {chunk_recall:.4}\nchunk_f1 = {chunk_f1:.4}\nchunk_recall_same_class = {chunk_recall_same_class:.4}\nmatched_mask_iou = {matched_iou:.4}\nbowl_mask_iou = {bowl_iou:.4}"
+            );
+            for c in per_class {
+                let k = &c.class;
+                let _ = writeln!(
+                    t,
+                    "{k}_instances = {}\n{k}_precision = {:.4}\n{k}_recall = {:.4}",
+                    c.truth, c.precision, c.recall
+                );
+            }
+            let _ = writeln!(
+                t,
+                "jelly_regions = {jelly_regions}\njelly_true_positives = {jelly_true_positives}\njelly_false_positives = {jelly_false_positives}\njelly_precision = {jelly_precision:.4}\njelly_recall = {jelly_recall:.4}\njelly_region_iou = {jelly_region_iou:.4}"
             );
         }
     }

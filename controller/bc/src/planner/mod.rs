@@ -22,6 +22,7 @@
 
 pub mod align_path;
 pub mod error;
+pub mod fixed_path;
 pub mod path_transform;
 pub mod primitive;
 pub mod smoothing;
@@ -30,10 +31,11 @@ pub mod trajectory;
 
 use crate::bowl::{BowlGeometry, BowlPose};
 use crate::library::TrajectoryLibrary;
+use crate::min_jerk::MinJerkMove;
 use crate::spoon::SpoonTool;
-use crate::waypoint_path::min_jerk;
 use align_path::AlignConfig;
 pub use error::{PlanError, SampleFault};
+use fixed_path::{fixed_tip_path, FixedScoopConfig};
 use lava_kinematics::{JointLimits, Ur5e};
 use path_transform::primitive_tip_path;
 pub use primitive::{align_angle, Primitive};
@@ -44,18 +46,15 @@ pub use trajectory::{JointSample, PlannedTrajectory};
 /// Planner settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlannerConfig {
-    /// Bowl pose in the base frame now.
+    /// Nominal bowl pose in the base frame (a plan may be made around another:
+    /// [`Planner::plan_into_bowl`]).
     pub bowl_pose: BowlPose,
     /// Bowl shape.
     pub bowl: BowlGeometry,
     /// Spoon tip on the arm now.
     pub tool: SpoonTool,
-    /// Joint position limits.
+    /// Joint position, velocity (rad/s) and acceleration (rad/s²) limits of the plans.
     pub joint_limits: JointLimits,
-    /// Joint velocity limits (rad/s).
-    pub max_velocity: [f64; 6],
-    /// Joint acceleration limits (rad/s²).
-    pub max_acceleration: [f64; 6],
     /// Largest joint change between consecutive path samples (rad).
     pub max_joint_jump: f64,
     /// Knots of the transit from the current joints to the path start.
@@ -66,6 +65,8 @@ pub struct PlannerConfig {
     pub touchdown_behind: f64,
     /// Align primitive geometry.
     pub align: AlignConfig,
+    /// The Fixed Trajectory Scooping baseline's numbers.
+    pub fixed: FixedScoopConfig,
 }
 
 impl Default for PlannerConfig {
@@ -74,15 +75,18 @@ impl Default for PlannerConfig {
             bowl_pose: BowlPose::default(),
             bowl: BowlGeometry::default(),
             tool: SpoonTool::default(),
-            joint_limits: JointLimits::UR5E,
             // Well inside the UR5e's 180 °/s: the spoon works next to a person.
-            max_velocity: [1.0; 6],
-            max_acceleration: [2.5; 6],
+            joint_limits: JointLimits {
+                max_velocity: [1.0; 6],
+                max_acceleration: [2.5; 6],
+                ..JointLimits::UR5E
+            },
             max_joint_jump: 0.2,
             transit_samples: 60,
             smoothing_passes: 4,
             touchdown_behind: 0.015,
             align: AlignConfig::default(),
+            fixed: FixedScoopConfig::default(),
         }
     }
 }
@@ -124,10 +128,10 @@ impl Planner {
     /// A planner; refuses non-positive limits.
     pub fn new(library: TrajectoryLibrary, cfg: PlannerConfig) -> Result<Self, PlanError> {
         let positive = |v: &[f64; 6]| v.iter().all(|x| x.is_finite() && *x > 0.0);
-        if !positive(&cfg.max_velocity) {
+        if !positive(&cfg.joint_limits.max_velocity) {
             return Err(PlanError::BadConfig("max_velocity must be positive"));
         }
-        if !positive(&cfg.max_acceleration) {
+        if !positive(&cfg.joint_limits.max_acceleration) {
             return Err(PlanError::BadConfig("max_acceleration must be positive"));
         }
         if !(cfg.max_joint_jump.is_finite() && cfg.max_joint_jump > 0.0) {
@@ -153,7 +157,12 @@ impl Planner {
 
     /// Knots the longest plan can need.
     pub fn required_capacity(&self) -> usize {
-        self.library.samples.max(self.cfg.align.samples).max(2) + self.cfg.transit_samples.max(2)
+        self.library
+            .samples
+            .max(self.cfg.align.samples)
+            .max(self.cfg.fixed.samples)
+            .max(2)
+            + self.cfg.transit_samples.max(2)
     }
 
     /// A buffer large enough for any plan of this planner.
@@ -172,21 +181,39 @@ impl Planner {
         Ok(out)
     }
 
-    /// Plan into `out`; on error `out` is left unchanged.
+    /// Plan into `out` around the configured bowl pose; on error `out` is left unchanged.
     pub fn plan_into(
         &self,
         primitive: &Primitive,
         current: &[f64; 6],
         out: &mut PlannedTrajectory,
     ) -> Result<PlanSummary, PlanError> {
+        self.plan_into_bowl(primitive, &self.cfg.bowl_pose, current, out)
+    }
+
+    /// Plan into `out` around the bowl at `bowl` (the pose vision observed); on error `out`
+    /// is left unchanged.
+    pub fn plan_into_bowl(
+        &self,
+        primitive: &Primitive,
+        bowl: &BowlPose,
+        current: &[f64; 6],
+        out: &mut PlannedTrajectory,
+    ) -> Result<PlanSummary, PlanError> {
+        if !bowl.is_finite() {
+            return Err(PlanError::BadConfig("bowl pose not finite"));
+        }
         if current.iter().any(|v| !v.is_finite()) {
             return Err(PlanError::InvalidStart("non-finite joint value"));
         }
         if !self.cfg.joint_limits.contains(current) {
             return Err(PlanError::InvalidStart("outside the joint limits"));
         }
-        let (tips, nominal_duration) = primitive_tip_path(&self.library, &self.cfg, primitive)?;
-        let mut path = self.solve_path(&tips, current)?;
+        let (tips, nominal_duration) = match primitive {
+            Primitive::FixedScoop => fixed_tip_path(&self.cfg.fixed, &self.arm, bowl, current)?,
+            _ => primitive_tip_path(&self.library, &self.cfg, primitive)?,
+        };
+        let mut path = self.solve_path(&tips, bowl, current)?;
         let smoothing_deviation = smooth_knots(&mut path, self.cfg.smoothing_passes);
         let n = path.len();
 
@@ -200,8 +227,8 @@ impl Planner {
             &mut times,
             &path,
             &mut tangents,
-            &self.cfg.max_velocity,
-            &self.cfg.max_acceleration,
+            &self.cfg.joint_limits.max_velocity,
+            &self.cfg.joint_limits.max_acceleration,
         );
 
         // Transit part from the current joints.
@@ -233,9 +260,10 @@ impl Planner {
     fn solve_path(
         &self,
         tips: &[nalgebra::Isometry3<f64>],
+        bowl: &BowlPose,
         current: &[f64; 6],
     ) -> Result<Vec<[f64; 6]>, PlanError> {
-        let base_t_bowl = self.cfg.bowl_pose.to_isometry();
+        let base_t_bowl = bowl.to_isometry();
         let mut path = Vec::with_capacity(tips.len());
         let mut previous = *current;
         for (index, tip) in tips.iter().enumerate() {
@@ -281,27 +309,22 @@ impl Planner {
             Vec::with_capacity(cap),
             Vec::with_capacity(cap),
         );
-        let delta: Vec<f64> = to.iter().zip(from).map(|(b, a)| b - a).collect();
-        if delta.iter().all(|d| d.abs() < 1e-9) {
+        if to.iter().zip(from).all(|(b, a)| (b - a).abs() < 1e-9) {
             return (t, q, m);
         }
-        // Minimum-jerk peaks: speed 1.875 Δ/T, acceleration 5.774 Δ/T².
-        let mut duration: f64 = 0.3;
-        for (j, d) in delta.iter().enumerate() {
-            let (v, a) = (self.cfg.max_velocity[j], self.cfg.max_acceleration[j]);
-            duration = duration
-                .max(1.875 * d.abs() / v)
-                .max((5.774 * d.abs() / a).sqrt());
-        }
+        let limits = &self.cfg.joint_limits;
+        let motion = MinJerkMove::new(
+            *from,
+            *to,
+            &limits.max_velocity,
+            &limits.max_acceleration,
+            0.3,
+        );
         let n = self.cfg.transit_samples.max(2);
         for i in 0..n {
-            let s = min_jerk(i as f64 / (n - 1) as f64);
-            let mut p = *from;
-            for (pj, d) in p.iter_mut().zip(&delta) {
-                *pj += d * s;
-            }
-            t.push(duration * i as f64 / (n - 1) as f64);
-            q.push(p);
+            let ti = motion.duration * i as f64 / (n - 1) as f64;
+            t.push(ti);
+            q.push(motion.at(ti));
         }
         if let Some(last) = q.last_mut() {
             *last = *to;
@@ -311,8 +334,8 @@ impl Planner {
             &mut t,
             &q,
             &mut m,
-            &self.cfg.max_velocity,
-            &self.cfg.max_acceleration,
+            &limits.max_velocity,
+            &limits.max_acceleration,
         );
         (t, q, m)
     }

@@ -126,6 +126,12 @@ pub fn primitive_tip_path(
             check_finite("push_distance", push_distance)?;
             align_tip_path(cfg, delta, gamma, push_distance)
         }
+        // Needs the arm and the bowl pose: planned in `Planner::plan_into_bowl`.
+        Primitive::FixedScoop => Err(PlanError::InvalidParameter {
+            name: "primitive",
+            value: 0.0,
+            why: "the fixed scoop is planned with the arm (Planner::plan_into_bowl)",
+        }),
     }
 }
 

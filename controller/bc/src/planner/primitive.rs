@@ -32,6 +32,9 @@ pub enum Primitive {
         /// h: food depth (m), e.g. DepthNet's 0.055, 0.04 or 0.02.
         depth: f64,
     },
+    /// The Fixed Trajectory Scooping baseline: the same path whatever the food
+    /// (see [`super::fixed_path`]).
+    FixedScoop,
 }
 
 /// `γ = atan2(y_b − y_t, x_b − x_t)` for a target at `(x_t, y_t)` and the

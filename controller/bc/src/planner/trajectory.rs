@@ -8,6 +8,13 @@
 //! * between knots the trajectory is the cubic Hermite interpolant of the knot
 //!   positions and tangents, so velocity is continuous and acceleration is
 //!   piecewise linear; before 0 and after the end it holds still.
+//!
+//! The knots live in `Vec`s allocated once with the planner's capacity, not in `heapless`
+//! vectors: the capacity is a run-time number (the fitted library's sample count plus the
+//! transit's knots, [`crate::Planner::required_capacity`]), while a `heapless::Vec` needs it at
+//! compile time; a compile-time bound large enough for any library would put hundreds of
+//! kilobytes inline in each of the two handoff buffers for no gain (sampling allocates
+//! nothing either way).
 
 use super::error::PlanError;
 

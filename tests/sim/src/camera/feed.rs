@@ -4,19 +4,22 @@
 //! Owns [`CameraFeed`], [`FeedStats`] and [`FeedStartError`]. Invariants: the world is locked
 //! only to copy a [`Snapshot`] (rasterising runs unlocked, so the physics thread keeps its
 //! period); each image is written straight into the loaned shared-memory sample and sent;
-//! the capture timestamp is `CLOCK_MONOTONIC` when the snapshot was taken; one appearance
+//! the capture timestamp is `CLOCK_MONOTONIC` when the snapshot was taken; the frame's ground
+//! truth ([`SimTruth`], same sequence and capture time) goes on its own simulator-only
+//! service when one is configured; one appearance
 //! ([`Randomisation`]) is drawn per feed from its seed and kept, as one real camera and bowl
 //! keep theirs; a frame that cannot be rendered in its period delays the next one (frames are
 //! never queued).
 
 use crate::camera::frame::Snapshot;
+use crate::camera::truth::{count_visible, take_truth};
 use crate::camera::{CameraModel, Frame, Randomisation};
 use crate::scene::BowlWorld;
-use crate::world::World;
-use lava_config::{CameraConfig, FoodKind, PrimitiveClass};
-use lava_msg::frame::{FRAME_BYTES, FRAME_HEIGHT, FRAME_WIDTH, PRIMITIVE_DEEP, PRIMITIVE_WIDE};
+use crate::shared_robot::SharedRobot;
+use lava_config::CameraConfig;
+use lava_msg::frame::{FRAME_BYTES, FRAME_HEIGHT, FRAME_WIDTH};
 use lava_msg::ports::{IpcPublisher, PortOpenError};
-use lava_msg::{CameraFrame, FrameTruth, Header};
+use lava_msg::{CameraFrame, Header, SimTruth};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{mpsc, Arc, Mutex};
 use std::thread::JoinHandle;
@@ -74,6 +77,8 @@ pub struct FeedSettings {
     pub camera: CameraConfig,
     /// The iceoryx2 service name.
     pub service: String,
+    /// The simulator-only service of each frame's ground truth (`None`: not published).
+    pub truth_service: Option<String>,
     /// Frames per second.
     pub rate_hz: f64,
     /// Appearance seed.
@@ -84,7 +89,7 @@ impl CameraFeed {
     /// Starts publishing frames of `world` seen from `server`'s arm; returns once the
     /// publisher exists (or failed).
     pub fn spawn(
-        server: Arc<Mutex<World>>,
+        server: Arc<Mutex<SharedRobot>>,
         world: Arc<Mutex<BowlWorld>>,
         settings: FeedSettings,
     ) -> Result<CameraFeed, FeedStartError> {
@@ -108,12 +113,22 @@ impl CameraFeed {
             .spawn(move || {
                 let ports = lava_msg::ports::node().and_then(|node| {
                     let publisher = lava_msg::ports::frame_publisher(&node, &settings.service)?;
-                    Ok((node, publisher))
+                    let truth = match &settings.truth_service {
+                        Some(name) => Some(lava_msg::ports::publisher::<SimTruth>(&node, name)?),
+                        None => None,
+                    };
+                    Ok((
+                        node,
+                        Publishers {
+                            frames: publisher,
+                            truth,
+                        },
+                    ))
                 });
                 match ports {
-                    Ok((_node, publisher)) => {
+                    Ok((_node, publishers)) => {
                         let _ = ready_tx.send(Ok(()));
-                        run(&server, &world, &publisher, &settings, &s, &st);
+                        run(&server, &world, &publishers, &settings, &s, &st);
                     }
                     Err(e) => {
                         let _ = ready_tx.send(Err(e));
@@ -147,10 +162,16 @@ impl Drop for CameraFeed {
     }
 }
 
+/// The feed's ports.
+struct Publishers {
+    frames: IpcPublisher<CameraFrame>,
+    truth: Option<IpcPublisher<SimTruth>>,
+}
+
 fn run(
-    server: &Mutex<World>,
+    server: &Mutex<SharedRobot>,
     world: &Mutex<BowlWorld>,
-    publisher: &IpcPublisher<CameraFrame>,
+    publishers: &Publishers,
     settings: &FeedSettings,
     stats: &FeedStats,
     stop: &AtomicBool,
@@ -171,16 +192,26 @@ fn run(
         };
         let flange = lava_kinematics::forward(&q);
         let capture_ns = lava_msg::clock::now_ns();
-        let (snapshot, food_left) = match world.lock() {
-            Ok(w) => (Snapshot::take(&w, &model, &flange, &look), food_left(&w)),
+        sequence += 1;
+        let (snapshot, mut truth) = match world.lock() {
+            Ok(w) => (
+                Snapshot::take(&w, &model, &flange, &look),
+                take_truth(&w, sequence, capture_ns),
+            ),
             Err(_) => return,
         };
         let frame = snapshot.render(&model, &look);
-        sequence += 1;
-        if publish(publisher, &frame, &model, sequence, capture_ns, food_left).is_err() {
+        if publish(&publishers.frames, &frame, &model, sequence, capture_ns).is_err() {
             stats.send_errors.fetch_add(1, Ordering::Relaxed);
         } else {
             stats.frames.fetch_add(1, Ordering::Relaxed);
+        }
+        if let Some(p) = &publishers.truth {
+            count_visible(&mut truth, &frame);
+            truth.header.publish_ns = lava_msg::clock::now_ns();
+            if p.send_copy(truth).is_err() {
+                stats.send_errors.fetch_add(1, Ordering::Relaxed);
+            }
         }
         let took = started.elapsed();
         stats
@@ -195,23 +226,6 @@ fn run(
     }
 }
 
-fn food_left(w: &BowlWorld) -> f64 {
-    let t = w.tally();
-    if t.initial > 0.0 {
-        t.in_bowl / t.initial
-    } else {
-        0.0
-    }
-}
-
-/// The wire code of a food kind: 1 + its index in [`FoodKind::ALL`].
-pub fn food_kind_code(kind: FoodKind) -> u32 {
-    FoodKind::ALL
-        .iter()
-        .position(|k| *k == kind)
-        .map_or(0, |i| i as u32 + 1)
-}
-
 /// Writes `frame` into a loaned sample and sends it.
 fn publish(
     publisher: &IpcPublisher<CameraFrame>,
@@ -219,7 +233,6 @@ fn publish(
     model: &CameraModel,
     sequence: u64,
     capture_ns: u64,
-    food_left: f64,
 ) -> Result<(), ()> {
     if frame.rgb.len() != FRAME_BYTES {
         return Err(());
@@ -231,22 +244,6 @@ fn publish(
     for (i, v) in camera_pose.iter_mut().enumerate() {
         *v = pose[(i / 4, i % 4)];
     }
-    let truth = FrameTruth {
-        valid: 1,
-        food_kind: food_kind_code(frame.truth.kind),
-        primitive: match frame.truth.primitive {
-            PrimitiveClass::Wide => PRIMITIVE_WIDE,
-            PrimitiveClass::Deep => PRIMITIVE_DEEP,
-        },
-        chunks: frame
-            .truth
-            .instances
-            .iter()
-            .filter(|i| i.class == crate::camera::InstanceClass::Chunk)
-            .count() as u32,
-        depth_h_m: frame.truth.depth_h,
-        food_left,
-    };
     // SAFETY: `payload` points to the loaned, properly aligned, uninitialised CameraFrame in
     // shared memory, which this thread owns exclusively until `assume_init`. Every field is
     // written through `addr_of_mut!` (no reference to uninitialised memory is made), the image
@@ -262,7 +259,6 @@ fn publish(
         std::ptr::addr_of_mut!((*payload).height).write(FRAME_HEIGHT as u32);
         std::ptr::addr_of_mut!((*payload).intrinsics).write(model.k);
         std::ptr::addr_of_mut!((*payload).camera_pose).write(camera_pose);
-        std::ptr::addr_of_mut!((*payload).truth).write(truth);
         std::ptr::copy_nonoverlapping(
             frame.rgb.as_ptr(),
             std::ptr::addr_of_mut!((*payload).rgb).cast::<u8>(),

@@ -5,7 +5,8 @@
 //! Owns [`CameraModel`] (intrinsics and hand-eye transform), [`mesh`] (the world as triangles
 //! and spheres), [`raster`] (z-buffer rasterisation into colour, depth and instance buffers),
 //! [`Randomisation`] (seeded colours, light, noise, blur, bowl offset), [`Frame`] (the image
-//! and its ground truth) and [`png_io`] (PNG encoding, masks drawn over an image).
+//! and its ground truth), [`png_io`] (PNG encoding, masks drawn over an image) and [`truth`]
+//! (the simulator-only ground truth published beside each frame).
 //!
 //! Invariants: the camera frame is x right, y down, z forward (RealSense convention); the
 //! camera pose is `flange * hand_eye`; a pixel's instance id names exactly one thing
@@ -20,6 +21,7 @@ pub mod model;
 pub mod png_io;
 pub mod randomise;
 pub mod raster;
+pub mod truth;
 
 pub use frame::{Frame, GroundTruth, Instance, InstanceClass};
 pub use model::CameraModel;

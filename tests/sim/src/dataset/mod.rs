@@ -7,7 +7,8 @@
 //! Layout of `DIR`: `images/000000.png`, ... (640x480 RGB) and
 //! * scoopnet: `labels.csv` with `file,kind,primitive` (primitive `wide` or `deep`);
 //! * targetnet: `annotations.json` in COCO format (categories `bowl`, `tofu`, `fruit`,
-//!   `jelly`; one annotation per visible instance, `segmentation` as uncompressed RLE in
+//!   `jelly`; one annotation per visible instance, but one per frame for jelly: the whole
+//!   visible jelly region, every cube merged; `segmentation` as uncompressed RLE in
 //!   column-major order, `bbox` `[x, y, w, h]`, `area` in pixels);
 //! * depthnet: `labels.csv` with `file,kind,depth_h_m,fill_depth_m` (the measured food level and
 //!   the configured fill, the paper's 0.02, 0.04 or 0.055 m).

@@ -181,6 +181,25 @@ impl BowlWorld {
         }
     }
 
+    /// A person turns the bowl by `angle` (rad) about its vertical axis: the food in the bowl
+    /// turns with it, at rest.
+    pub fn rotate_contents(&mut self, angle: f64) {
+        let turn = self.bowl.pose
+            * Isometry3::rotation(nalgebra::Vector3::z() * angle)
+            * self.bowl.pose.inverse();
+        let in_bowl: Vec<usize> = (0..self.food.len())
+            .filter(|&i| self.region(&self.food[i]) == Region::Bowl)
+            .collect();
+        for i in in_bowl {
+            let h = self.food[i].handle;
+            let body = &mut self.physics.bodies[h];
+            let pose = turn * crate::scene::convert::to_iso(body.position());
+            body.set_position(crate::scene::convert::to_pose(&pose), true);
+            body.set_linvel(rapier3d::math::Vector::ZERO, true);
+            body.set_angvel(rapier3d::math::Vector::ZERO, true);
+        }
+    }
+
     /// Advances the world by `n` periods with the spoon where it is.
     pub fn settle(&mut self, n: usize) {
         let pose = self.spoon.pose;

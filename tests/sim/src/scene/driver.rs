@@ -9,7 +9,7 @@
 
 use crate::scene::bowl_world::BowlWorld;
 use crate::scene::error::SceneError;
-use crate::world::World;
+use crate::shared_robot::SharedRobot;
 use crate::Robot;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
@@ -68,7 +68,10 @@ pub struct RealtimeScene {
 
 impl RealtimeScene {
     /// Starts the physics thread on the server's shared state.
-    pub fn spawn(server: Arc<Mutex<World>>, world: BowlWorld) -> Result<RealtimeScene, SceneError> {
+    pub fn spawn(
+        server: Arc<Mutex<SharedRobot>>,
+        world: BowlWorld,
+    ) -> Result<RealtimeScene, SceneError> {
         let dt = Duration::from_secs_f64(world.config().dt);
         let world = Arc::new(Mutex::new(world));
         let stats = Arc::new(RealtimeStats::default());
@@ -113,7 +116,7 @@ impl Drop for RealtimeScene {
 }
 
 fn run(
-    server: Arc<Mutex<World>>,
+    server: Arc<Mutex<SharedRobot>>,
     world: Arc<Mutex<BowlWorld>>,
     stats: Arc<RealtimeStats>,
     stop: Arc<AtomicBool>,

@@ -1,0 +1,162 @@
+//! The paper's four bar charts (success rate, time to clear, spillage, breakage), one bar per
+//! policy in each food family, with one standard deviation as a whisker; one PNG of four
+//! panels (`results.png`) and one PNG per metric.
+//!
+//! Owns [`draw_all`]. Invariant: the families are in the grid's order and the policies in the
+//! paper's (LAVA, LAVA-low, FTS), the same colours in every panel.
+
+use crate::bowl::BowlRow;
+use crate::results::{summarise, Stat, Summary};
+use lava_vision::policy::PolicyKind;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+const COLOURS: [RGBColor; 3] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+];
+
+/// A metric of the charts.
+struct Metric {
+    file: &'static str,
+    title: &'static str,
+    axis: &'static str,
+    get: fn(&Summary) -> Stat,
+}
+
+const METRICS: [Metric; 4] = [
+    Metric {
+        file: "success.png",
+        title: "Success rate (higher is better)",
+        axis: "success",
+        get: |s| s.success,
+    },
+    Metric {
+        file: "time.png",
+        title: "Time to clear (lower is better)",
+        axis: "s",
+        get: |s| s.time_s,
+    },
+    Metric {
+        file: "spillage.png",
+        title: "Spillage (lower is better)",
+        axis: "fraction of the food",
+        get: |s| s.spillage,
+    },
+    Metric {
+        file: "breakage.png",
+        title: "Breakage (lower is better)",
+        axis: "broken chunks / chunks",
+        get: |s| s.breakage,
+    },
+];
+
+fn draw_metric<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &Metric,
+    summary: &[Summary],
+    families: &[String],
+) -> Result<(), String> {
+    let top = summary
+        .iter()
+        .map(|s| {
+            let v = (m.get)(s);
+            v.mean + v.sd
+        })
+        .fold(0.0f64, f64::max)
+        .max(if m.axis == "success" { 1.0 } else { 1e-3 })
+        * 1.1;
+    let n = families.len().max(1);
+    let mut chart = ChartBuilder::on(area)
+        .caption(m.title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..n as f64, 0.0..top)
+        .map_err(|e| e.to_string())?;
+    let fams = families.to_vec();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&move |x| {
+            let i = x.floor() as usize;
+            fams.get(i).cloned().unwrap_or_default()
+        })
+        .y_desc(m.axis)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (pi, policy) in PolicyKind::ALL.iter().enumerate() {
+        let colour = COLOURS[pi % COLOURS.len()];
+        let bars: Vec<(f64, Stat)> = families
+            .iter()
+            .enumerate()
+            .filter_map(|(fi, f)| {
+                summary
+                    .iter()
+                    .find(|s| &s.group == f && s.policy == policy.name())
+                    .map(|s| (fi as f64 + 0.15 + 0.25 * pi as f64, (m.get)(s)))
+            })
+            .collect();
+        chart
+            .draw_series(
+                bars.iter()
+                    .map(|(x, v)| Rectangle::new([(*x, 0.0), (x + 0.22, v.mean)], colour.filled())),
+            )
+            .map_err(|e| e.to_string())?
+            .label(policy.name())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled()));
+        chart
+            .draw_series(bars.iter().map(|(x, v)| {
+                PathElement::new(
+                    vec![
+                        (x + 0.11, (v.mean - v.sd).max(0.0)),
+                        (x + 0.11, v.mean + v.sd),
+                    ],
+                    BLACK,
+                )
+            }))
+            .map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+/// Draws the charts of `rows` into `dir`; the files written.
+pub fn draw_all(dir: &Path, rows: &[BowlRow]) -> Result<Vec<PathBuf>, String> {
+    let summary = summarise(rows, |r| r.family.clone());
+    let mut families: Vec<String> = Vec::new();
+    for s in &summary {
+        if !families.contains(&s.group) {
+            families.push(s.group.clone());
+        }
+    }
+    let mut files = Vec::new();
+    for m in &METRICS {
+        let path = dir.join(m.file);
+        {
+            let root = BitMapBackend::new(&path, (900, 420)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            draw_metric(&root, m, &summary, &families)?;
+            root.present().map_err(|e| e.to_string())?;
+        }
+        files.push(path);
+    }
+    let path = dir.join("results.png");
+    {
+        let root = BitMapBackend::new(&path, (1600, 840)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        for (panel, m) in root.split_evenly((2, 2)).iter().zip(&METRICS) {
+            draw_metric(panel, m, &summary, &families)?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    files.push(path);
+    Ok(files)
+}

@@ -1,0 +1,184 @@
+//! `report.md`: the paper's comparison from our runs: overall and per food family and per
+//! set-up (mean ± sd), the goals checked (LAVA's success rate, LAVA ahead of both baselines),
+//! and where a goal is missed, which bowls and why, from the per-bowl rows.
+//!
+//! Owns [`write_report`] and [`RunInfo`]. Invariant: every figure in the report is computed
+//! from the rows it is given; nothing is typed in by hand.
+
+use crate::bowl::BowlRow;
+use crate::results::{summarise, Summary};
+use lava_vision::policy::PolicyKind;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// How the sweep was run.
+#[derive(Debug, Clone)]
+pub struct RunInfo {
+    /// The command line.
+    pub command: String,
+    /// The sweep seed.
+    pub seed: u64,
+    /// Wall time of the sweep, s (0 for merged results).
+    pub wall_s: f64,
+    /// Jobs.
+    pub jobs: usize,
+}
+
+fn pct(v: f64) -> String {
+    format!("{:.0} %", v * 100.0)
+}
+
+fn table(out: &mut String, rows: &[Summary], group: &str) {
+    let _ = writeln!(
+        out,
+        "| {group} | policy | bowls | success | partial | time to clear (s) | attempts | bites | bite (g) | spillage | breakage | interventions |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for s in rows {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {:.2} | {:.2} | {:.0} | {:.1} | {:.1} | {:.2} | {:.3} | {:.2} | {:.1} |",
+            s.group, s.policy, s.bowls, s.success, s.partial.mean, s.time_s, s.attempts.mean,
+            s.bites.mean, s.bite_g.mean, s.spillage, s.breakage, s.interventions.mean
+        );
+    }
+}
+
+/// The goals of issue 12, checked; one line per miss.
+fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
+    let mut out = Vec::new();
+    let lava: Vec<&BowlRow> = rows.iter().filter(|r| r.policy == "lava").collect();
+    if !lava.is_empty() {
+        let rate =
+            lava.iter().filter(|r| r.outcome == "success").count() as f64 / lava.len() as f64;
+        if rate < 0.95 {
+            out.push(format!(
+                "LAVA's success rate is {} (goal >= 95 %).",
+                pct(rate)
+            ));
+        }
+    }
+    let groups: Vec<&String> = {
+        let mut g: Vec<&String> = families.iter().map(|s| &s.group).collect();
+        g.dedup();
+        g
+    };
+    for g in groups {
+        let of = |p: PolicyKind| {
+            families
+                .iter()
+                .find(|s| &s.group == g && s.policy == p.name())
+        };
+        let Some(l) = of(PolicyKind::Lava) else {
+            continue;
+        };
+        for b in [PolicyKind::LavaLow, PolicyKind::Fts] {
+            let Some(o) = of(b) else { continue };
+            if l.success.mean <= o.success.mean && o.success.mean > 0.0 {
+                out.push(format!(
+                    "{g}: LAVA's success {:.2} is not above {}'s {:.2}.",
+                    l.success.mean,
+                    b.name(),
+                    o.success.mean
+                ));
+            }
+            if l.spillage.mean > o.spillage.mean {
+                out.push(format!(
+                    "{g}: LAVA spills {:.3}, more than {}'s {:.3}.",
+                    l.spillage.mean,
+                    b.name(),
+                    o.spillage.mean
+                ));
+            }
+            if l.breakage.mean > o.breakage.mean {
+                out.push(format!(
+                    "{g}: LAVA breaks {:.2}, more than {}'s {:.2}.",
+                    l.breakage.mean,
+                    b.name(),
+                    o.breakage.mean
+                ));
+            }
+            if o.success.mean + o.partial.mean > 0.0 && l.time_s.mean > o.time_s.mean {
+                out.push(format!(
+                    "{g}: LAVA takes {:.0} s, longer than {}'s {:.0} s.",
+                    l.time_s.mean,
+                    b.name(),
+                    o.time_s.mean
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The bowls LAVA did not succeed on, with why.
+fn lava_failures(rows: &[BowlRow]) -> Vec<String> {
+    rows.iter()
+        .filter(|r| r.policy == "lava" && r.outcome != "success")
+        .map(|r| {
+            format!(
+                "- {} bowl {} (seed {}): {}; ended: {}; {} attempts, {} bites, eaten {}, spilled {}, {} of {} chunks broken, {} vision errors, {} refused",
+                r.setup, r.bowl, r.seed, r.outcome, r.ended, r.attempts, r.bites,
+                pct(r.eaten_fraction), pct(r.spill_fraction), r.broken, r.chunks, r.vision_errors, r.refused
+            )
+        })
+        .collect()
+}
+
+/// Writes `report.md` into `dir`.
+pub fn write_report(
+    dir: &Path,
+    rows: &[BowlRow],
+    info: &RunInfo,
+    plots: &[std::path::PathBuf],
+) -> std::io::Result<()> {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# LAVA against its baselines, in the simulated bowl world\n"
+    );
+    let _ = writeln!(
+        out,
+        "Produced by `{}` (sweep seed {}, {} bowls, {} jobs{}). Every figure below is computed from `bowls.csv` beside this file; `summary.csv` has them per set-up.\n",
+        info.command,
+        info.seed,
+        rows.len(),
+        info.jobs,
+        if info.wall_s > 0.0 { format!(", {:.0} s wall time", info.wall_s) } else { String::new() }
+    );
+    let _ = writeln!(
+        out,
+        "Success as the paper defines it: the bowl cleared, without spillage (at most {} of the food) and without breakage; partial: cleared with spillage or breakage; failure: not cleared within the budget.\n",
+        pct(crate::outcome::SPILL_TOLERANCE)
+    );
+    let overall = summarise(rows, |_| "all".to_owned());
+    let _ = writeln!(out, "## Overall\n");
+    table(&mut out, &overall, "set");
+    let families = summarise(rows, |r| r.family.clone());
+    let _ = writeln!(out, "\n## Per food family\n");
+    table(&mut out, &families, "family");
+    let _ = writeln!(out, "\n## Per set-up\n");
+    table(&mut out, &summarise(rows, |r| r.setup.clone()), "set-up");
+    let _ = writeln!(out, "\n## Plots\n");
+    for p in plots {
+        if let Some(name) = p.file_name().and_then(|n| n.to_str()) {
+            let _ = writeln!(out, "![{name}]({name})");
+        }
+    }
+    let _ = writeln!(out, "\n## Goals\n");
+    let m = misses(rows, &families);
+    if m.is_empty() {
+        let _ = writeln!(out, "Every goal is met: LAVA >= 95 % success, and ahead of both baselines on success, spillage and breakage in every family, and on time where they clear.");
+    } else {
+        for line in &m {
+            let _ = writeln!(out, "- {line}");
+        }
+    }
+    let failures = lava_failures(rows);
+    if !failures.is_empty() {
+        let _ = writeln!(out, "\n### Bowls LAVA did not succeed on\n");
+        for f in &failures {
+            let _ = writeln!(out, "{f}");
+        }
+    }
+    std::fs::write(dir.join("report.md"), out)
+}

@@ -1,0 +1,382 @@
+//! One decision from one frame: ScoopNet (wide or deep) -> TargetNet (wide; and the bowl) or
+//! DepthNet (deep) -> the mid-level policy -> a [`PrimitiveCommand`] in the observed bowl.
+//!
+//! Owns [`Pipeline`], [`FrameView`], [`Outcome`], [`StageTimes`] and [`DecideError`].
+//! Invariants: a frame gives a command or a typed error, never a guess: a NaN in any network
+//! output, a frame of the wrong size, a camera pose that is not a rigid transform, or no bowl
+//! is an error and no command; the command carries the frame's capture time and the bowl
+//! pose the decision was made in (when TargetNet finds food but not the bowl, the bowl last
+//! seen, or the workcell's nominal one); TargetNet runs on every wide frame and on deep frames when
+//! no bowl has been seen yet or every `bowl_refresh_deep` deep decisions (DepthNet does not
+//! see the bowl), so a moved bowl is followed.
+
+use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
+use crate::policy::{
+    build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, Action, BowlEstimate,
+    BowlGeometry, CameraView, Decision, LavaLow, LavaLowParams, Observation, ObservedClass,
+    PolicyKind, PolicyParams, Scene, SceneError, SceneParams,
+};
+use crate::preprocess::Image;
+use lava_config::WorkcellConfig;
+use lava_msg::frame::{FRAME_BYTES, FRAME_HEIGHT, FRAME_WIDTH};
+use lava_msg::{Header, PrimitiveCommand};
+use std::time::Instant;
+use thiserror::Error;
+
+/// Why a frame gave no decision.
+#[derive(Debug, Error)]
+pub enum DecideError {
+    /// The frame is not a 640 x 480 RGB image.
+    #[error("frame {sequence} is {width} x {height} with {bytes} bytes; a 640 x 480 RGB frame is expected")]
+    FrameSize {
+        /// The frame's sequence number.
+        sequence: u64,
+        /// Width it says.
+        width: usize,
+        /// Height it says.
+        height: usize,
+        /// Bytes it has.
+        bytes: usize,
+    },
+    /// The intrinsics or the camera pose are not usable.
+    #[error("frame {0}: the camera pose or intrinsics are not finite or not a rigid transform")]
+    BadPose(u64),
+    /// A network failed.
+    #[error(transparent)]
+    Infer(#[from] InferError),
+    /// A network's output is not finite.
+    #[error("{net} gave a non-finite {what}")]
+    NotFinite {
+        /// Which network.
+        net: &'static str,
+        /// Which output.
+        what: &'static str,
+    },
+    /// No bowl could be located.
+    #[error("no bowl: {0:?}")]
+    Scene(SceneError),
+    /// A decision picture could not be written.
+    #[error("overlay: {0}")]
+    Overlay(String),
+}
+
+/// A frame as the pipeline reads it (borrowed: from shared memory, a file or a camera).
+#[derive(Debug, Clone, Copy)]
+pub struct FrameView<'a> {
+    /// The frame's sequence number.
+    pub sequence: u64,
+    /// Capture time, `CLOCK_MONOTONIC` ns.
+    pub capture_ns: u64,
+    /// Width, px.
+    pub width: usize,
+    /// Height, px.
+    pub height: usize,
+    /// RGB bytes, row-major.
+    pub rgb: &'a [u8],
+    /// fx, fy, cx, cy.
+    pub intrinsics: [f64; 4],
+    /// `base_T_camera`, row-major 4x4.
+    pub camera_pose: [f64; 16],
+}
+
+/// How long each stage took, ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct StageTimes {
+    /// Frame checks and the image copy.
+    pub prepare_ms: f64,
+    /// ScoopNet (preprocess, run, decode).
+    pub scoopnet_ms: f64,
+    /// TargetNet (preprocess, run, decode), 0 when not run.
+    pub targetnet_ms: f64,
+    /// DepthNet, 0 when not run.
+    pub depthnet_ms: f64,
+    /// Scene building and the decision.
+    pub policy_ms: f64,
+}
+
+/// What one frame gave.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The decision.
+    pub decision: Decision,
+    /// The bowl it was made in.
+    pub bowl: BowlEstimate,
+    /// ScoopNet's output.
+    pub scoop: ScoopDecision,
+    /// DepthNet's output (deep).
+    pub depth: Option<DepthEstimate>,
+    /// TargetNet's detections (when it ran).
+    pub detections: Vec<Detection>,
+    /// The scene (when TargetNet ran).
+    pub scene: Option<Scene>,
+    /// Stage times.
+    pub times: StageTimes,
+}
+
+impl Outcome {
+    /// The command for this decision, in the observed bowl, from the frame captured at
+    /// `capture_ns`, with sequence `sequence`.
+    pub fn command(&self, sequence: u64, capture_ns: u64) -> PrimitiveCommand {
+        let header = Header {
+            sequence,
+            capture_ns,
+            publish_ns: 0,
+        };
+        let cmd = match self.decision.action {
+            Action::WallGuidedScoop { delta, gamma } => {
+                PrimitiveCommand::wall_guided_scoop(header, delta as f64, gamma as f64)
+            }
+            Action::Align { delta, gamma, push } => {
+                PrimitiveCommand::align(header, delta as f64, gamma as f64, push as f64)
+            }
+            Action::DirectScoop { depth } => PrimitiveCommand::direct_scoop(header, depth as f64),
+            Action::FixedScoop => PrimitiveCommand::fixed_scoop(header),
+            Action::BowlDone => PrimitiveCommand::bowl_done(header),
+        };
+        cmd.in_bowl(self.bowl.pose())
+    }
+}
+
+/// The decision pipeline: the three networks and the policy.
+#[derive(Debug)]
+pub struct Pipeline {
+    nets: Networks,
+    geometry: BowlGeometry,
+    scene: SceneParams,
+    policy: PolicyParams,
+    kind: PolicyKind,
+    lava_low: LavaLow,
+    bowl_refresh_deep: u32,
+    last_bowl: Option<BowlEstimate>,
+    nominal_bowl: BowlEstimate,
+    deep_since_bowl: u32,
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+impl Pipeline {
+    /// A pipeline over loaded networks, for the workcell's bowl, with the policy's settings.
+    pub fn new(
+        nets: Networks,
+        workcell: &WorkcellConfig,
+        policy: &lava_config::vision::PolicyParams,
+    ) -> Pipeline {
+        Pipeline {
+            nets,
+            geometry: BowlGeometry::from_workcell(workcell),
+            scene: SceneParams::from_config(policy),
+            policy: PolicyParams::from_config(policy),
+            kind: PolicyKind::Lava,
+            lava_low: LavaLow::new(LavaLowParams::default()),
+            bowl_refresh_deep: policy.bowl_refresh_deep.max(1),
+            last_bowl: None,
+            nominal_bowl: BowlEstimate {
+                centre: glam::Vec2::new(workcell.bowl.pose[0] as f32, workcell.bowl.pose[1] as f32),
+                z: workcell.bowl.pose[2] as f32,
+                yaw: workcell.bowl.pose[3] as f32,
+                rim_radius: (workcell.bowl.rim_radius + workcell.bowl.wall) as f32,
+                inliers: 0,
+            },
+            deep_since_bowl: 0,
+        }
+    }
+
+    /// The bowl geometry.
+    pub fn geometry(&self) -> &BowlGeometry {
+        &self.geometry
+    }
+
+    /// The scene-building thresholds.
+    pub fn scene_params(&self) -> &SceneParams {
+        &self.scene
+    }
+
+    /// The policy's parameters.
+    pub fn policy(&self) -> &PolicyParams {
+        &self.policy
+    }
+
+    /// Writes the decision picture of `outcome` (made on `frame`) to `path`.
+    pub fn write_overlay(
+        &self,
+        path: &std::path::Path,
+        frame: &FrameView,
+        outcome: &Outcome,
+    ) -> Result<(), DecideError> {
+        let view = CameraView::new(frame.intrinsics, &frame.camera_pose)
+            .ok_or(DecideError::BadPose(frame.sequence))?;
+        crate::overlay::write_overlay(
+            path,
+            frame.rgb,
+            outcome,
+            &view,
+            &self.geometry,
+            &self.policy,
+            self.scene.chunk_height,
+        )
+        .map_err(|e| DecideError::Overlay(e.to_string()))
+    }
+
+    /// The networks (for their cards).
+    pub fn networks(&self) -> &Networks {
+        &self.nets
+    }
+
+    /// The same pipeline running `kind` (LAVA, or one of the paper's baselines).
+    pub fn with_policy(mut self, kind: PolicyKind) -> Pipeline {
+        self.kind = kind;
+        self
+    }
+
+    /// The policy it runs.
+    pub fn kind(&self) -> PolicyKind {
+        self.kind
+    }
+
+    /// Forgets the last bowl and the baselines' counts (a new bowl is served).
+    pub fn new_bowl(&mut self) {
+        self.last_bowl = None;
+        self.deep_since_bowl = 0;
+        self.lava_low.new_bowl();
+    }
+
+    /// Decides for one frame.
+    pub fn decide(&mut self, frame: &FrameView) -> Result<Outcome, DecideError> {
+        let mut times = StageTimes::default();
+        let t = Instant::now();
+        let image = check_frame(frame)?;
+        let view = CameraView::new(frame.intrinsics, &frame.camera_pose)
+            .ok_or(DecideError::BadPose(frame.sequence))?;
+        times.prepare_ms = ms(t);
+
+        let scoop = if self.kind == PolicyKind::Fts {
+            // FTS does not tell foods apart.
+            ScoopDecision {
+                p_deep: 0.0,
+                deep: false,
+            }
+        } else {
+            let t = Instant::now();
+            let scoop = self.nets.scoopnet.decide(&image)?;
+            times.scoopnet_ms = ms(t);
+            scoop
+        };
+        if !scoop.p_deep.is_finite() {
+            return Err(DecideError::NotFinite {
+                net: "scoopnet",
+                what: "probability",
+            });
+        }
+        let need_bowl = !scoop.deep
+            || self.last_bowl.is_none()
+            || self.deep_since_bowl + 1 >= self.bowl_refresh_deep;
+        let (detections, scene) = if need_bowl {
+            let t = Instant::now();
+            let detections = self.nets.targetnet.detect(&image)?;
+            times.targetnet_ms = ms(t);
+            let t = Instant::now();
+            let scene = self.scene_of(&detections, &view)?;
+            times.policy_ms += ms(t);
+            self.last_bowl = Some(scene.bowl);
+            self.deep_since_bowl = 0;
+            (detections, Some(scene))
+        } else {
+            self.deep_since_bowl += 1;
+            (Vec::new(), None)
+        };
+        let bowl = match (&scene, self.last_bowl) {
+            (Some(s), _) => s.bowl,
+            (None, Some(b)) => b,
+            (None, None) => return Err(DecideError::Scene(SceneError::NoBowl)),
+        };
+        let (decision, depth) = if self.kind == PolicyKind::Fts {
+            (decide_fts(), None)
+        } else if self.kind == PolicyKind::LavaLow {
+            (self.lava_low.decide(scoop.deep, &self.policy), None)
+        } else if scoop.deep {
+            let t = Instant::now();
+            let depth = self.nets.depthnet.estimate(&image)?;
+            times.depthnet_ms = ms(t);
+            let t = Instant::now();
+            let decision = decide_deep(depth.h_m, &self.geometry, &self.policy).ok_or(
+                DecideError::NotFinite {
+                    net: "depthnet",
+                    what: "depth",
+                },
+            )?;
+            times.policy_ms += ms(t);
+            (decision, Some(depth))
+        } else {
+            let t = Instant::now();
+            let scene = scene
+                .as_ref()
+                .ok_or(DecideError::Scene(SceneError::NoBowl))?;
+            let decision = decide_wide(scene, &self.geometry, &self.policy);
+            times.policy_ms += ms(t);
+            (decision, None)
+        };
+        Ok(Outcome {
+            decision,
+            bowl,
+            scoop,
+            depth,
+            detections,
+            scene,
+            times,
+        })
+    }
+
+    fn scene_of(&self, detections: &[Detection], view: &CameraView) -> Result<Scene, DecideError> {
+        if let Some(d) = detections.iter().find(|d| !d.score.is_finite()) {
+            let _ = d;
+            return Err(DecideError::NotFinite {
+                net: "targetnet",
+                what: "score",
+            });
+        }
+        let observations: Vec<Observation> = detections
+            .iter()
+            .filter_map(|d| {
+                ObservedClass::from_name(&d.class).map(|class| Observation {
+                    class,
+                    score: d.score,
+                    mask: &d.mask,
+                })
+            })
+            .collect();
+        match build_scene(&observations, view, &self.geometry, &self.scene) {
+            Ok(scene) => Ok(scene),
+            // The bowl was not found but food was: the bowl has not moved since it was last
+            // seen (or stands where the workcell says).
+            Err(SceneError::NoBowl | SceneError::NoRim)
+                if observations.iter().any(|o| o.class != ObservedClass::Bowl) =>
+            {
+                let bowl = self.last_bowl.unwrap_or(self.nominal_bowl);
+                Ok(build_scene_in(
+                    bowl,
+                    &observations,
+                    view,
+                    &self.geometry,
+                    &self.scene,
+                ))
+            }
+            Err(e) => Err(DecideError::Scene(e)),
+        }
+    }
+}
+
+fn check_frame(frame: &FrameView) -> Result<Image, DecideError> {
+    if frame.width != FRAME_WIDTH || frame.height != FRAME_HEIGHT || frame.rgb.len() != FRAME_BYTES
+    {
+        return Err(DecideError::FrameSize {
+            sequence: frame.sequence,
+            width: frame.width,
+            height: frame.height,
+            bytes: frame.rgb.len(),
+        });
+    }
+    Image::from_rgb("frame", frame.width, frame.height, frame.rgb.to_vec())
+        .map_err(|e| DecideError::Infer(InferError::Frame(e)))
+}

@@ -1,0 +1,360 @@
+//! LAVA's mid-level decision for the wide primitive (TargetNet's scene -> wall-guided scoop or
+//! align of one target) and the deep primitive (DepthNet's h -> direct scoop), and when the
+//! bowl is clear. The choices and the paper's words behind them are in [`crate::policy`].
+//!
+//! Owns [`Region`], [`Action`], [`Decision`], [`PolicyParams`], [`region_of`], [`decide_wide`]
+//! and [`decide_deep`]. Invariants: pure functions of their inputs; every parameter of an
+//! action is finite and inside the planner's domain (delta on the floor, a positive push that
+//! ends near the centre, a depth in the bowl); angles are in `(-pi, pi]`.
+
+use super::scene::{BowlGeometry, Food, ObservedClass, Scene};
+use glam::Vec2;
+use std::f32::consts::PI;
+
+/// The paper's subregions of the bowl.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Region {
+    /// "Rightmost and closest to the wall": off the centre, within the scoop sector.
+    R1,
+    /// "At the center of the bowl".
+    R2,
+    /// "Otherwise": off the centre, outside the scoop sector.
+    R3,
+}
+
+impl Region {
+    /// "R1", "R2", "R3".
+    pub fn name(self) -> &'static str {
+        match self {
+            Region::R1 => "R1",
+            Region::R2 => "R2",
+            Region::R3 => "R3",
+        }
+    }
+}
+
+/// A primitive with its parameters (bowl frame, metres and radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    /// Wall-guided scooping of the target at `delta` whose heading from the centre is
+    /// `gamma + pi`.
+    WallGuidedScoop {
+        /// Target distance from the bowl centre, m.
+        delta: f32,
+        /// The paper's gamma = atan2(yb - yt, xb - xt), rad.
+        gamma: f32,
+    },
+    /// Align: push the target toward the bowl centre.
+    Align {
+        /// Target distance from the bowl centre, m.
+        delta: f32,
+        /// gamma, rad.
+        gamma: f32,
+        /// How far to push, m.
+        push: f32,
+    },
+    /// Direct scooping at food depth h.
+    DirectScoop {
+        /// h, m.
+        depth: f32,
+    },
+    /// The Fixed Trajectory Scooping baseline's predefined scoop.
+    FixedScoop,
+    /// The bowl is clear.
+    BowlDone,
+}
+
+impl Action {
+    /// A short name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Action::WallGuidedScoop { .. } => "wall_guided_scoop",
+            Action::Align { .. } => "align",
+            Action::DirectScoop { .. } => "direct_scoop",
+            Action::FixedScoop => "fixed_scoop",
+            Action::BowlDone => "bowl_done",
+        }
+    }
+}
+
+/// One decision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// What to do.
+    pub action: Action,
+    /// The target food (wide primitive), as found in the scene.
+    pub target: Option<Food>,
+    /// The target's subregion.
+    pub region: Option<Region>,
+    /// Why, in a few words.
+    pub why: &'static str,
+    /// Turn the bowl by this angle (rad) once the command is done (LAVA-low's intervention).
+    pub turn_bowl: Option<f32>,
+}
+
+/// The policy's parameters (see `config/vision.toml`'s `[policy]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PolicyParams {
+    /// Heading (bowl frame) of the wall wall-guided scoops push against, rad.
+    pub scoop_heading: f32,
+    /// Half-width of the R1 sector, rad.
+    pub r1_half_angle: f32,
+    /// R2 radius, m.
+    pub centre_radius: f32,
+    /// A chunk whose outermost point is within this of the floor's edge is at the wall, m.
+    pub wall_band: f32,
+    /// Align pushes to this distance from the centre, m.
+    pub align_goal_radius: f32,
+    /// Shortest push, m.
+    pub min_push: f32,
+    /// Deep: clear below this h, m.
+    pub deep_clear_depth: f32,
+    /// Deep: shallowest scoop, m.
+    pub min_scoop_depth: f32,
+    /// Align lands this far beyond the target's centroid (the planner's `behind_target`), m.
+    pub align_behind: f32,
+    /// Clearance the align landing keeps from the wall (the planner's `wall_margin`), m.
+    pub align_wall_margin: f32,
+    /// Distance from the centre at which a jelly region is scooped, m.
+    pub jelly_delta: f32,
+    /// Width of the corridor a wall-guided stroke sweeps (the spoon's dish), m.
+    pub stroke_width: f32,
+    /// Wide food: the bowl is clear only when at least this share of its floor shows.
+    pub clear_floor_visible: f32,
+}
+
+impl PolicyParams {
+    /// From the checked configuration.
+    pub fn from_config(p: &lava_config::vision::PolicyParams) -> PolicyParams {
+        PolicyParams {
+            scoop_heading: p.scoop_heading as f32,
+            r1_half_angle: p.r1_half_angle as f32,
+            centre_radius: p.centre_radius as f32,
+            wall_band: p.wall_band as f32,
+            align_goal_radius: p.align_goal_radius as f32,
+            min_push: p.min_push as f32,
+            deep_clear_depth: p.deep_clear_depth as f32,
+            min_scoop_depth: p.min_scoop_depth as f32,
+            align_behind: 0.02,
+            align_wall_margin: 0.005,
+            jelly_delta: 0.03,
+            stroke_width: 0.035,
+            clear_floor_visible: p.clear_floor_visible as f32,
+        }
+    }
+}
+
+impl Default for PolicyParams {
+    fn default() -> Self {
+        PolicyParams::from_config(&lava_config::vision::PolicyParams::default())
+    }
+}
+
+/// `a` wrapped into `(-pi, pi]`.
+pub fn wrap(a: f32) -> f32 {
+    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w <= -PI {
+        w + 2.0 * PI
+    } else {
+        w
+    }
+}
+
+/// The paper's gamma for a target at `t` (bowl frame; the centre is the origin).
+pub fn gamma_of(t: Vec2) -> f32 {
+    (-t.y).atan2(-t.x)
+}
+
+/// The subregion of a piece of food.
+pub fn region_of(food: &Food, params: &PolicyParams) -> Region {
+    if food.delta <= params.centre_radius {
+        return Region::R2;
+    }
+    let heading = food.centroid.y.atan2(food.centroid.x);
+    if wrap(heading - params.scoop_heading).abs() <= params.r1_half_angle {
+        Region::R1
+    } else {
+        Region::R3
+    }
+}
+
+fn at_wall(food: &Food, geometry: &BowlGeometry, params: &PolicyParams) -> bool {
+    food.outermost.length() >= geometry.floor_radius - params.wall_band
+}
+
+/// Whether a wall-guided stroke from the centre side of `target` to the wall, along `dir`,
+/// sweeps another chunk.
+fn stroke_hits_other(target: &Food, dir: Vec2, others: &[&Food], params: &PolicyParams) -> bool {
+    let start = target.centroid.dot(dir) - target.extent - 0.015;
+    others.iter().any(|o| {
+        if o.index == target.index {
+            return false;
+        }
+        let along = o.centroid.dot(dir);
+        let across = o.centroid.perp_dot(dir).abs() - target.centroid.perp_dot(dir).abs();
+        along > start && across.abs() < 0.5 * params.stroke_width + o.extent
+    })
+}
+
+fn wall_guided(target: &Food, heading: Vec2, geometry: &BowlGeometry) -> Action {
+    // The target's distance along the stroke's heading, on the floor.
+    let delta = target
+        .centroid
+        .dot(heading)
+        .clamp(0.0, geometry.floor_radius - 0.01);
+    Action::WallGuidedScoop {
+        delta,
+        gamma: wrap(heading.to_angle() + PI),
+    }
+}
+
+/// Align `target` toward the centre, if the spoon can land between it and the wall.
+fn align(target: &Food, geometry: &BowlGeometry, params: &PolicyParams) -> Option<Action> {
+    let land = target.delta + params.align_behind;
+    if land > geometry.floor_radius - params.align_wall_margin {
+        return None;
+    }
+    let push = (target.delta - params.align_goal_radius).max(params.min_push);
+    (push <= land + params.align_behind).then_some(Action::Align {
+        delta: target.delta,
+        gamma: wrap(gamma_of(target.centroid)),
+        push,
+    })
+}
+
+/// The decision for wide food (chunks and jelly) in `scene`.
+///
+/// 1. R1 first, the chunk closest to the wall (largest delta) whose stroke sweeps no other
+///    chunk: a wall-guided scoop along its own heading from the centre.
+/// 2. Then R2, the chunk nearest the centre: a wall-guided scoop along the scoop heading
+///    (the stroke pushes it to the R1 wall, then scoops it there).
+/// 3. Then R3: an align toward the centre (it becomes R2), or, for a chunk at the wall where
+///    the spoon cannot land behind it, a wall-guided scoop against its own wall.
+/// 4. No chunk but jelly (found, or the part of the floor that does not show while too little
+///    of it does): a wall-guided scoop into it toward the scoop wall, or toward its side of the
+///    bowl when the scoop sector holds none.
+/// 5. Nothing, and the floor shows: the bowl is clear.
+pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams) -> Decision {
+    let chunks: Vec<&Food> = scene
+        .food
+        .iter()
+        .filter(|f| f.class == ObservedClass::Chunk)
+        .collect();
+    let of = |r: Region| {
+        chunks
+            .iter()
+            .copied()
+            .filter(move |f| region_of(f, params) == r)
+    };
+    let decision = |action, target: &Food, region, why| Decision {
+        action,
+        target: Some(*target),
+        region: Some(region),
+        why,
+        turn_bowl: None,
+    };
+    let scoop_dir = Vec2::from_angle(params.scoop_heading);
+
+    let mut r1: Vec<&Food> = of(Region::R1).collect();
+    r1.sort_by(|a, b| b.delta.total_cmp(&a.delta));
+    let clear = |f: &&&Food| !stroke_hits_other(f, f.centroid.normalize_or_zero(), &chunks, params);
+    if let Some(t) = r1.iter().find(clear).or(r1.first()) {
+        let action = wall_guided(t, t.centroid.normalize_or(scoop_dir), geometry);
+        return decision(
+            action,
+            t,
+            Region::R1,
+            "R1: wall-guided scoop against its wall",
+        );
+    }
+    if let Some(t) = of(Region::R2).min_by(|a, b| a.delta.total_cmp(&b.delta)) {
+        let action = wall_guided(t, scoop_dir, geometry);
+        return decision(
+            action,
+            t,
+            Region::R2,
+            "R2: pushed to the scoop wall and scooped",
+        );
+    }
+    let mut r3: Vec<&Food> = of(Region::R3).collect();
+    r3.sort_by(|a, b| {
+        let off = |f: &Food| wrap(f.centroid.to_angle() - params.scoop_heading).abs();
+        off(a).total_cmp(&off(b))
+    });
+    if let Some(t) = r3
+        .iter()
+        .find(|t| !at_wall(t, geometry, params))
+        .or(r3.first())
+    {
+        if let Some(action) = align(t, geometry, params) {
+            return decision(action, t, Region::R3, "R3: aligned toward the centre");
+        }
+        let action = wall_guided(t, t.centroid.normalize_or(scoop_dir), geometry);
+        return decision(
+            action,
+            t,
+            Region::R3,
+            "R3 at the wall: scooped against its wall",
+        );
+    }
+    let found_jelly = scene
+        .food
+        .iter()
+        .filter(|f| f.class == ObservedClass::Jelly)
+        .max_by(|a, b| a.area_px.total_cmp(&b.area_px));
+    // Food no network found still hides the floor: scoop where the floor does not show.
+    let floor_hidden = scene
+        .floor_visible
+        .is_some_and(|v| v < params.clear_floor_visible);
+    let jelly = found_jelly.or(scene.hidden.as_ref().filter(|_| floor_hidden));
+    if let Some(j) = jelly {
+        let in_sector = wrap(j.outermost.to_angle() - params.scoop_heading).abs()
+            <= params.r1_half_angle
+            || j.delta <= params.centre_radius;
+        let dir = if in_sector {
+            scoop_dir
+        } else {
+            j.centroid.normalize_or(scoop_dir)
+        };
+        let action = Action::WallGuidedScoop {
+            delta: params.jelly_delta.min(geometry.floor_radius - 0.01),
+            gamma: wrap(dir.to_angle() + PI),
+        };
+        let region = if in_sector { Region::R1 } else { Region::R3 };
+        return decision(action, j, region, "jelly: wall-guided scoop into the jelly");
+    }
+    Decision {
+        action: Action::BowlDone,
+        target: None,
+        region: None,
+        why: "no food instance in the bowl",
+        turn_bowl: None,
+    }
+}
+
+/// The decision for deep food at DepthNet's depth `h` (m); `None` for a non-finite `h` (a
+/// network fault, never a clear bowl).
+pub fn decide_deep(h: f32, geometry: &BowlGeometry, params: &PolicyParams) -> Option<Decision> {
+    if !h.is_finite() {
+        return None;
+    }
+    let (action, why) = if h < params.deep_clear_depth {
+        (
+            Action::BowlDone,
+            "food level below the smallest scoopable depth",
+        )
+    } else {
+        let depth = h.clamp(params.min_scoop_depth, geometry.depth);
+        (
+            Action::DirectScoop { depth },
+            "direct scoop at the food's depth",
+        )
+    };
+    Some(Decision {
+        action,
+        target: None,
+        region: None,
+        why,
+        turn_bowl: None,
+    })
+}

@@ -1,0 +1,68 @@
+//! LAVA's mid-level policy as pure code: no I/O, no network, no clock. From what the networks
+//! saw (instance masks, or a food depth) and where the camera was, to one primitive with its
+//! parameters.
+//!
+//! - [`geometry`]: pixels to metres on a horizontal plane through the intrinsics and the
+//!   camera pose, and back;
+//! - [`circle`]: the robust circle fit that finds the bowl's rim;
+//! - [`scene`]: masks -> the bowl's centre and each piece of food's centroid, extent and area
+//!   in the bowl frame;
+//! - [`decide`]: the subregions, the target and the primitive;
+//! - [`baselines`]: the paper's LAVA-low and FTS on the same scene and low level.
+//!
+//! # The paper's words, and what we chose
+//!
+//! > "A food item is classified as R1 if it is rightmost and closest to the wall, R2 if the
+//! > food item is at the center of the bowl, and R3 otherwise."
+//!
+//! "Rightmost" is the image's right at the observation pose, which is the bowl frame's +x
+//! (`policy.scoop_heading_deg = 0`, also the heading the wall-guided demonstrations were
+//! made in): the wall wall-guided scoops push against. A chunk is in
+//! R2 when its centroid lies within `policy.centre_radius` of the bowl centre; in R1 when it
+//! lies off the centre within `policy.r1_half_angle_deg` of the scoop heading; in R3 otherwise.
+//!
+//! > "For food items in subregion R1, the strategy uses the wall's structural support for a
+//! > scooping action. Conversely, items in central subregion R2 require a pre-scooping
+//! > alignment, tactically moving the food towards the wall to simplify the scooping motion."
+//!
+//! Which target comes first (the paper does not say): R1 before R2 before R3, and within R1
+//! the chunk closest to the wall (largest delta) whose stroke sweeps no other chunk, so that
+//! every stroke has the wall behind its target and meets nothing on the way (the paper's
+//! "identifying the target instance to not collide with other instances"). An R1 chunk is
+//! scooped along its own heading from the centre (delta = its centroid distance, gamma =
+//! atan2(yb - yt, xb - xt)). An R2 chunk's "pre-scooping alignment towards the wall" is the
+//! wall-guided stroke itself, made along the scoop heading: the spoon lands on the centre
+//! side of the chunk and pushes it to the R1 wall, where it is scooped.
+//!
+//! > "Align: ... the instance is pushed from its current position towards the bowl's center"
+//! > with "gamma = arctan((yb - yt)/(xb - xt))" and "beta = 0".
+//!
+//! Where Align pushes (the paper is terse): an R3 chunk that is not at the wall is pushed
+//! toward the centre until its centroid is `policy.align_goal_radius` from it (push = delta -
+//! goal, at least `policy.min_push`); next time it is in R2. A chunk at the wall outside the
+//! sector leaves no room to land the untilted spoon behind it, so it is scooped against its
+//! own wall instead.
+//!
+//! Jelly (diced, filled to a depth) is one region, not instances: it is scooped by a
+//! wall-guided stroke toward the scoop wall while the sector holds jelly, else toward the
+//! jelly's side of the bowl. Deep food (DepthNet's h) is a direct scoop at depth h (at least
+//! `policy.min_scoop_depth`).
+//!
+//! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
+//! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
+//! missed still hides the floor, and is then scooped like jelly), or h below
+//! `policy.deep_clear_depth` (deep).
+
+pub mod baselines;
+pub mod circle;
+pub mod decide;
+pub mod geometry;
+pub mod scene;
+
+pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
+pub use decide::{decide_deep, decide_wide, region_of, Action, Decision, PolicyParams, Region};
+pub use geometry::CameraView;
+pub use scene::{
+    build_scene, build_scene_in, scene_from_positions, BowlEstimate, BowlGeometry, Food,
+    KnownChunk, Observation, ObservedClass, Scene, SceneError, SceneParams,
+};

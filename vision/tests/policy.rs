@@ -1,0 +1,356 @@
+//! The mid-level policy on synthetic masks with known answers: the bowl and square chunks are
+//! drawn into 320 x 320 masks by casting each mask pixel's ray onto the plane the object lies
+//! on, from the observation pose of the shipped workcell; then the scene and the decision are
+//! checked against the positions they were drawn at.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
+
+use glam::{Vec2, Vec3};
+use lava_config::WorkcellConfig;
+use lava_vision::camera_pose::camera_pose;
+use lava_vision::mask::Mask;
+use lava_vision::policy::decide::{gamma_of, wrap};
+use lava_vision::policy::{
+    build_scene, decide_deep, decide_wide, region_of, Action, BowlGeometry, CameraView,
+    Observation, ObservedClass, PolicyParams, Region, SceneParams,
+};
+use proptest::prelude::*;
+use std::f32::consts::PI;
+
+const CHUNK: f32 = 0.025;
+
+struct Rig {
+    view: CameraView,
+    geometry: BowlGeometry,
+    params: PolicyParams,
+    scene: SceneParams,
+}
+
+fn rig() -> Rig {
+    let w = WorkcellConfig::default();
+    let pose = camera_pose(&w.observation_q, &w.camera);
+    let p = lava_config::vision::PolicyParams::default();
+    Rig {
+        view: CameraView::new(w.camera.intrinsics, &pose).unwrap(),
+        geometry: BowlGeometry::from_workcell(&w),
+        params: PolicyParams::from_config(&p),
+        scene: SceneParams::from_config(&p),
+    }
+}
+
+/// A 320 x 320 mask of the pixels whose ray meets plane `z` inside `inside` (base x, y).
+fn draw(view: &CameraView, z: f32, inside: impl Fn(Vec2) -> bool) -> Mask {
+    let (w, h) = (320, 320);
+    let bits = (0..w * h)
+        .map(|k| {
+            let px = [(k % w) as f32 * 2.0 + 1.0, (k / w) as f32 * 1.5 + 0.75];
+            view.pixel_to_plane(px, z).is_some_and(&inside)
+        })
+        .collect();
+    Mask::new(w, h, bits).unwrap()
+}
+
+fn base_of(rig: &Rig, centre: Vec2, p: Vec2) -> Vec2 {
+    centre + Vec2::from_angle(rig.geometry.yaw).rotate(p)
+}
+
+/// The bowl seen from above: everything inside the rim's outer edge.
+fn bowl_mask(rig: &Rig, centre: Vec2) -> Mask {
+    let outer = rig.geometry.rim_radius + rig.geometry.wall;
+    let z = rig.geometry.plane_z + rig.geometry.depth;
+    draw(&rig.view, z, |p| p.distance(centre) <= outer)
+}
+
+/// A square chunk centred at `at` (bowl frame), drawn on the chunk plane.
+fn chunk_mask(rig: &Rig, centre: Vec2, at: Vec2) -> Mask {
+    let c = base_of(rig, centre, at);
+    let z = rig.geometry.plane_z + rig.scene.chunk_height;
+    draw(&rig.view, z, |p| (p - c).abs().max_element() <= CHUNK / 2.0)
+}
+
+fn nominal(rig: &Rig) -> Vec2 {
+    let b = WorkcellConfig::default().bowl.pose;
+    let _ = rig;
+    Vec2::new(b[0] as f32, b[1] as f32)
+}
+
+fn scene_with(rig: &Rig, centre: Vec2, chunks: &[Vec2]) -> lava_vision::policy::Scene {
+    let bowl = bowl_mask(rig, centre);
+    let masks: Vec<Mask> = chunks.iter().map(|c| chunk_mask(rig, centre, *c)).collect();
+    let mut obs = vec![Observation {
+        class: ObservedClass::Bowl,
+        score: 0.99,
+        mask: &bowl,
+    }];
+    obs.extend(masks.iter().map(|m| Observation {
+        class: ObservedClass::Chunk,
+        score: 0.9,
+        mask: m,
+    }));
+    build_scene(&obs, &rig.view, &rig.geometry, &rig.scene).unwrap()
+}
+
+#[test]
+fn the_bowl_and_a_chunk_are_found_where_they_were_drawn() {
+    let r = rig();
+    let centre = nominal(&r);
+    let s = scene_with(&r, centre, &[Vec2::new(0.01, 0.03)]);
+    assert!(s.bowl.centre.distance(centre) < 0.002, "{:?}", s.bowl);
+    assert_eq!(s.food.len(), 1);
+    assert!(
+        s.food[0].centroid.distance(Vec2::new(0.01, 0.03)) < 0.002,
+        "{:?}",
+        s.food[0]
+    );
+}
+
+#[test]
+fn an_r1_chunk_gets_a_wall_guided_scoop_along_its_heading() {
+    let r = rig();
+    let at = Vec2::new(0.04, 0.0);
+    let s = scene_with(&r, nominal(&r), &[at]);
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.region, Some(Region::R1));
+    let Action::WallGuidedScoop { delta, gamma } = d.action else {
+        panic!("{d:?}")
+    };
+    assert!((delta - 0.04).abs() < 0.002, "{delta}");
+    // gamma = atan2(yb - yt, xb - xt) = atan2(0, -0.04) = pi.
+    assert!((gamma.abs() - PI).abs() < 0.05, "{gamma}");
+}
+
+#[test]
+fn an_r2_chunk_is_pushed_along_the_scoop_heading() {
+    let r = rig();
+    let s = scene_with(&r, nominal(&r), &[Vec2::new(0.0, 0.005)]);
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.region, Some(Region::R2));
+    let Action::WallGuidedScoop { delta, gamma } = d.action else {
+        panic!("{d:?}")
+    };
+    // Heading gamma + pi is the scoop heading (+y); the target's distance along it is ~0.
+    assert!(
+        (wrap(gamma + PI) - r.params.scoop_heading).abs() < 1e-4,
+        "{gamma}"
+    );
+    assert!(delta < 0.003, "{delta}");
+}
+
+#[test]
+fn an_r3_chunk_off_the_wall_is_aligned_toward_the_centre() {
+    let r = rig();
+    let at = Vec2::new(-0.025, 0.0);
+    let s = scene_with(&r, nominal(&r), &[at]);
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.region, Some(Region::R3));
+    let Action::Align { delta, gamma, push } = d.action else {
+        panic!("{d:?}")
+    };
+    assert!((delta - 0.025).abs() < 0.002, "{delta}");
+    // gamma = atan2(yb - yt, xb - xt) = atan2(0, 0.025) = 0.
+    assert!(gamma.abs() < 0.05, "{gamma}");
+    assert!(
+        (push - (0.025 - r.params.align_goal_radius)).abs() < 0.002,
+        "{push}"
+    );
+}
+
+#[test]
+fn an_r3_chunk_at_the_wall_is_scooped_against_its_own_wall() {
+    let r = rig();
+    let s = scene_with(&r, nominal(&r), &[Vec2::new(-0.042, 0.0)]);
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.region, Some(Region::R3));
+    let Action::WallGuidedScoop { gamma, .. } = d.action else {
+        panic!("{d:?}")
+    };
+    assert!(wrap(gamma).abs() < 0.05, "{gamma}");
+}
+
+#[test]
+fn r1_comes_first_then_the_one_closest_to_the_wall() {
+    let r = rig();
+    let chunks = [
+        Vec2::new(0.0, 0.03),
+        Vec2::new(0.0, 0.0),
+        Vec2::new(0.02, -0.02),
+        Vec2::new(0.04, 0.012),
+    ];
+    let s = scene_with(&r, nominal(&r), &chunks);
+    assert_eq!(s.food.len(), 4);
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    let t = d.target.unwrap();
+    assert_eq!(d.region, Some(Region::R1));
+    assert!(t.centroid.distance(chunks[3]) < 0.003, "{t:?}");
+}
+
+#[test]
+fn an_empty_bowl_is_done_and_deep_food_follows_depthnet() {
+    let r = rig();
+    let s = scene_with(&r, nominal(&r), &[]);
+    assert_eq!(
+        decide_wide(&s, &r.geometry, &r.params).action,
+        Action::BowlDone
+    );
+    let d = decide_deep(0.04, &r.geometry, &r.params).unwrap();
+    assert_eq!(d.action, Action::DirectScoop { depth: 0.04 });
+    let d = decide_deep(0.013, &r.geometry, &r.params).unwrap();
+    assert_eq!(d.action, Action::DirectScoop { depth: 0.013 });
+    let d = decide_deep(0.009, &r.geometry, &r.params).unwrap();
+    assert_eq!(
+        d.action,
+        Action::DirectScoop {
+            depth: r.params.min_scoop_depth
+        }
+    );
+    assert_eq!(
+        decide_deep(0.002, &r.geometry, &r.params).unwrap().action,
+        Action::BowlDone
+    );
+    assert!(decide_deep(f32::NAN, &r.geometry, &r.params).is_none());
+}
+
+#[test]
+fn pixel_to_bowl_plane_to_pixel_through_the_renderers_projection_is_within_2_mm() {
+    use lava_sim::camera::CameraModel;
+    use nalgebra::{Isometry3, Point3};
+    let r = rig();
+    let wc = WorkcellConfig::default();
+    let world = lava_config::WorldConfig::default();
+    let model = CameraModel::new(&world.camera);
+    let flange: Isometry3<f64> = lava_kinematics::forward(&wc.observation_q);
+    let cam = model.pose(&flange);
+    let z = r.geometry.plane_z;
+    let centre = nominal(&r);
+    let mut worst = 0.0f32;
+    for i in -5..=5 {
+        for j in -5..=5 {
+            let p = centre + Vec2::new(i as f32, j as f32) * 0.01;
+            let pc = cam.inverse() * Point3::new(p.x as f64, p.y as f64, z as f64);
+            let px = model.project(&pc).unwrap();
+            let back = r
+                .view
+                .pixel_to_plane([px[0] as f32, px[1] as f32], z)
+                .unwrap();
+            worst = worst.max(back.distance(p));
+            let again = r.view.project(Vec3::new(back.x, back.y, z)).unwrap();
+            assert!(
+                (again[0] - px[0] as f32).abs() < 0.05 && (again[1] - px[1] as f32).abs() < 0.05
+            );
+        }
+    }
+    assert!(worst < 0.002, "worst round trip {worst} m");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Any bowl in its region and any chunk on its floor: the bowl is found within 3 mm, the
+    /// chunk within 3 mm, the region is the one its true position has (away from the
+    /// boundaries), and the parameters are finite and inside the planner's domain.
+    #[test]
+    fn decisions_follow_the_true_positions(
+        dx in -0.03f32..0.03, dy in -0.03f32..0.03,
+        r_frac in 0.0f32..1.0, angle in -PI..PI,
+    ) {
+        let r = rig();
+        let centre = nominal(&r) + Vec2::new(dx, dy);
+        let usable = r.geometry.floor_radius - CHUNK / 2.0;
+        let at = Vec2::from_angle(angle) * (r_frac * usable);
+        let s = scene_with(&r, centre, &[at]);
+        prop_assert!(s.bowl.centre.distance(centre) < 0.003, "bowl {:?} vs {centre}", s.bowl);
+        prop_assert_eq!(s.food.len(), 1);
+        let f = s.food[0];
+        prop_assert!(f.centroid.distance(at) < 0.003, "{:?} vs {at}", f);
+        let d = decide_wide(&s, &r.geometry, &r.params);
+        let truth = Region::R2;
+        let _ = truth;
+        let heading_off = wrap(at.to_angle() - r.params.scoop_heading).abs();
+        let near_boundary = (at.length() - r.params.centre_radius).abs() < 0.004
+            || (heading_off - r.params.r1_half_angle).abs() < 0.1;
+        if !near_boundary {
+            let want = if at.length() <= r.params.centre_radius {
+                Region::R2
+            } else if heading_off <= r.params.r1_half_angle {
+                Region::R1
+            } else {
+                Region::R3
+            };
+            prop_assert_eq!(region_of(&f, &r.params), want);
+            prop_assert_eq!(d.region, Some(want));
+        }
+        match d.action {
+            Action::WallGuidedScoop { delta, gamma } => {
+                prop_assert!(delta.is_finite() && (0.0..=r.geometry.floor_radius).contains(&delta));
+                prop_assert!(gamma.is_finite() && gamma.abs() <= PI + 1e-4);
+            }
+            Action::Align { delta, gamma, push } => {
+                prop_assert!((gamma - wrap(gamma_of(f.centroid))).abs() < 1e-4);
+                prop_assert!(delta + r.params.align_behind <= r.geometry.floor_radius);
+                prop_assert!(push > 0.0 && push <= delta + 2.0 * r.params.align_behind);
+            }
+            other => prop_assert!(false, "{other:?}"),
+        }
+    }
+}
+
+#[test]
+fn food_that_no_network_found_still_hides_the_floor_and_is_scooped() {
+    let r = rig();
+    let centre = nominal(&r);
+    // The bowl mask has a hole where unseen food covers the floor on the scoop side.
+    let outer = r.geometry.rim_radius + r.geometry.wall;
+    let rim_z = r.geometry.plane_z + r.geometry.depth;
+    let floor_z = r.geometry.plane_z;
+    let hidden_at = base_of(&r, centre, Vec2::new(0.0, 0.02));
+    let bowl = {
+        let (w, h) = (320, 320);
+        let bits = (0..w * h)
+            .map(|k| {
+                let px = [(k % w) as f32 * 2.0 + 1.0, (k / w) as f32 * 1.5 + 0.75];
+                let on_rim = r
+                    .view
+                    .pixel_to_plane(px, rim_z)
+                    .is_some_and(|p| p.distance(centre) <= outer);
+                let on_food = r
+                    .view
+                    .pixel_to_plane(px, floor_z)
+                    .is_some_and(|p| p.distance(hidden_at) <= 0.025);
+                on_rim && !on_food
+            })
+            .collect();
+        Mask::new(w, h, bits).unwrap()
+    };
+    let obs = [Observation {
+        class: ObservedClass::Bowl,
+        score: 0.99,
+        mask: &bowl,
+    }];
+    let s = build_scene(&obs, &r.view, &r.geometry, &r.scene).unwrap();
+    assert!(s.food.is_empty());
+    let visible = s.floor_visible.unwrap();
+    assert!(visible < 0.85, "floor visible {visible}");
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert!(matches!(d.action, Action::WallGuidedScoop { .. }), "{d:?}");
+    let hidden = s.hidden.unwrap();
+    assert!(
+        hidden.centroid.distance(Vec2::new(0.0, 0.02)) < 0.006,
+        "{hidden:?}"
+    );
+    // The same bowl with its floor showing is clear.
+    let empty = scene_with(&r, centre, &[]);
+    assert!(
+        empty.floor_visible.unwrap() > 0.95,
+        "{:?}",
+        empty.floor_visible
+    );
+    assert_eq!(
+        decide_wide(&empty, &r.geometry, &r.params).action,
+        Action::BowlDone
+    );
+}
