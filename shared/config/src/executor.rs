@@ -3,7 +3,7 @@
 //! Invariants after validation: poses are finite joint vectors within +-2 pi; speeds,
 //! accelerations and durations are positive and bounded.
 
-use crate::check::{in_range, joints};
+use crate::check::in_range;
 use crate::error::FieldError;
 use crate::workcell::{BowlRegion, WorkcellConfig};
 use serde::Deserialize;
@@ -13,8 +13,6 @@ use std::time::Duration;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExecutorRaw {
-    /// The bite-transfer pose, rad.
-    pub transfer_q: [f64; 6],
     /// How high the spoon lifts after a primitive, m.
     pub lift_height: f64,
     /// How long the arm holds at the bite-transfer pose, s.
@@ -33,9 +31,7 @@ pub struct ExecutorRaw {
 
 impl Default for ExecutorRaw {
     fn default() -> Self {
-        use std::f64::consts::FRAC_PI_2;
         ExecutorRaw {
-            transfer_q: [0.6, -1.4, 1.3, -1.5, -FRAC_PI_2, 0.0],
             lift_height: 0.08,
             transfer_hold_s: 0.5,
             move_velocity: 0.8,
@@ -54,7 +50,7 @@ pub struct ExecutorParams {
     pub observation_q: [f64; 6],
     /// Where a command's bowl pose may be (the workcell's bowl region).
     pub bowl_region: BowlRegion,
-    /// Bite-transfer pose, rad.
+    /// Bite-transfer pose, rad (the workcell's `transfer.q`).
     pub transfer_q: [f64; 6],
     /// Lift height, m.
     pub lift_height: f64,
@@ -76,14 +72,13 @@ impl ExecutorRaw {
     /// Checks every field; the cycle starts and ends at the workcell's observation pose and
     /// commands' bowls must lie in its bowl region.
     pub fn validate(self, workcell: &WorkcellConfig) -> Result<ExecutorParams, FieldError> {
-        let tau = std::f64::consts::TAU;
         let secs = |field: &str, v: f64, min: f64, max: f64| {
             in_range(field, v, min, max).map(Duration::from_secs_f64)
         };
         Ok(ExecutorParams {
             observation_q: workcell.observation_q,
             bowl_region: workcell.bowl_region,
-            transfer_q: joints("executor.transfer_q", self.transfer_q, tau)?,
+            transfer_q: workcell.transfer_q,
             lift_height: in_range("executor.lift_height", self.lift_height, 0.0, 0.3)?,
             transfer_hold: secs("executor.transfer_hold_s", self.transfer_hold_s, 0.0, 60.0)?,
             move_velocity: in_range("executor.move_velocity", self.move_velocity, 0.01, 3.0)?,

@@ -35,7 +35,7 @@ pub use rt::RtParams;
 pub use sim::{SimConfig, SimFile};
 pub use vision::{VisionConfig, VisionFile};
 pub use workcell::{WorkcellConfig, WorkcellFile};
-pub use world::{load_world, FoodKind, PrimitiveClass, WorldConfig, WorldFile};
+pub use world::{load_world, FoodKind, PrimitiveClass, SuccessThresholds, WorldConfig, WorldFile};
 
 use std::path::Path;
 

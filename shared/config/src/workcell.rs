@@ -27,6 +27,8 @@ pub struct WorkcellFile {
     pub camera: CameraRaw,
     /// `[observation]`.
     pub observation: ObservationRaw,
+    /// `[transfer]`.
+    pub transfer: TransferRaw,
 }
 
 /// `[bowl]` as written.
@@ -155,6 +157,23 @@ impl Default for ObservationRaw {
     }
 }
 
+/// The default bite-transfer pose: the spoon held up beside the bowl, towards the person.
+pub const TRANSFER_Q: [f64; 6] = [0.6, -1.4, 1.3, -1.5, -FRAC_PI_2, 0.0];
+
+/// `[transfer]` as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TransferRaw {
+    /// The bite-transfer pose (where the person takes the bite), rad.
+    pub q: [f64; 6],
+}
+
+impl Default for TransferRaw {
+    fn default() -> Self {
+        TransferRaw { q: TRANSFER_Q }
+    }
+}
+
 /// The checked bowl.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BowlConfig {
@@ -243,6 +262,9 @@ pub struct WorkcellConfig {
     pub camera: CameraGeometry,
     /// The observation pose, rad.
     pub observation_q: [f64; 6],
+    /// The bite-transfer pose, rad: the controller holds the spoon there, the simulator
+    /// counts what the spoon holds there as a bite.
+    pub transfer_q: [f64; 6],
 }
 
 impl Default for WorkcellConfig {
@@ -347,6 +369,7 @@ impl Validate for WorkcellFile {
             },
             camera: self.camera.validate()?,
             observation_q: joints("observation.q", self.observation.q, TAU)?,
+            transfer_q: joints("transfer.q", self.transfer.q, TAU)?,
         })
     }
 }

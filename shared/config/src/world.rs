@@ -113,8 +113,67 @@ pub struct WorldFile {
     pub physics: PhysicsRaw,
     /// `[measure]`.
     pub measure: MeasureRaw,
+    /// `[success]`.
+    pub success: SuccessRaw,
     /// `[camera]`: the appearance ranges (the geometry is the workcell's).
     pub camera: AppearanceRaw,
+}
+
+/// `[success]` as written: the thresholds of a bowl's outcome (see [`SuccessThresholds`]).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SuccessRaw {
+    /// Spillage up to this fraction of the food still counts as none (a stray grain).
+    pub spill_tolerance: f64,
+    /// A cleared bowl with more spillage than this fraction is a failure, not a partial success.
+    pub partial_spill_max: f64,
+    /// Broken chunks a success may have.
+    pub max_broken: i64,
+}
+
+impl Default for SuccessRaw {
+    fn default() -> Self {
+        SuccessRaw {
+            spill_tolerance: 0.01,
+            partial_spill_max: 0.25,
+            max_broken: 0,
+        }
+    }
+}
+
+/// The checked outcome thresholds. The paper: success is "the successful scooping of food
+/// items from a bowl without spillage and breakage and successful long-horizon food acquisition
+/// by clearing the bowl"; "instances where some spillage occurs are considered partial
+/// success". Here, with the bowl *cleared* when the food left in it (and in the spoon) is at
+/// most `measure.cleared_fraction` of the initial food:
+/// * success: cleared, spilled at most `spill_tolerance`, at most `max_broken` chunks broken;
+/// * partial: cleared, spilled at most `partial_spill_max` (or more chunks broken);
+/// * failure: not cleared within the budget, or cleared by spilling more than
+///   `partial_spill_max` (spilled food never counts as cleared by bites).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SuccessThresholds {
+    /// Spillage that counts as none, fraction of the food.
+    pub spill_tolerance: f64,
+    /// Most spillage of a partial success, fraction of the food.
+    pub partial_spill_max: f64,
+    /// Most broken chunks of a success.
+    pub max_broken: usize,
+}
+
+impl SuccessRaw {
+    fn validate(&self) -> Result<SuccessThresholds, FieldError> {
+        let tol = in_range("success.spill_tolerance", self.spill_tolerance, 0.0, 1.0)?;
+        Ok(SuccessThresholds {
+            spill_tolerance: tol,
+            partial_spill_max: in_range(
+                "success.partial_spill_max",
+                self.partial_spill_max,
+                tol,
+                1.0,
+            )?,
+            max_broken: int_in_range("success.max_broken", self.max_broken, 0, 100)? as usize,
+        })
+    }
 }
 
 /// `[food]` as written.
@@ -180,8 +239,11 @@ impl Default for PhysicsRaw {
 pub struct MeasureRaw {
     /// The bowl counts as cleared when at most this fraction of the initial food is in it.
     pub cleared_fraction: f64,
-    /// A lift ends (and its bite is taken) when the spoon tip is this far above the rim, m.
+    /// A lift (one attempt) ends when the spoon tip is this far above the rim, m.
     pub lift_height: f64,
+    /// A bite is taken when the spoon tip comes this close to its position at the workcell's
+    /// bite-transfer pose, m: what the spoon holds then is eaten and leaves the world.
+    pub transfer_radius: f64,
 }
 
 impl Default for MeasureRaw {
@@ -189,6 +251,7 @@ impl Default for MeasureRaw {
         MeasureRaw {
             cleared_fraction: 0.05,
             lift_height: 0.05,
+            transfer_radius: 0.03,
         }
     }
 }
@@ -231,6 +294,12 @@ pub struct WorldConfig {
     pub cleared_fraction: f64,
     /// Lift height above the rim, m.
     pub lift_height: f64,
+    /// The bite-transfer pose (the workcell's), rad.
+    pub transfer_q: [f64; 6],
+    /// How close the tip comes to its transfer position for a bite, m.
+    pub transfer_radius: f64,
+    /// The outcome thresholds.
+    pub success: SuccessThresholds,
     /// The wrist camera.
     pub camera: CameraConfig,
 }
@@ -366,6 +435,14 @@ impl WorldFile {
                 1.0,
             )?,
             lift_height: in_range("measure.lift_height", self.measure.lift_height, 0.0, 0.5)?,
+            transfer_q: workcell.transfer_q,
+            transfer_radius: in_range(
+                "measure.transfer_radius",
+                self.measure.transfer_radius,
+                0.005,
+                0.2,
+            )?,
+            success: self.success.validate()?,
             camera: self.camera.validate(&workcell.camera)?,
         })
     }

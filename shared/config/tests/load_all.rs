@@ -85,7 +85,7 @@ fn limits_are_checked_with_named_fields() {
         ("[limits]\njoint_min = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]\njoint_max = [0.5, 1.0, 1.0, 1.0, 1.0, 1.0]\n", "limits.joint_max[0]"),
         ("[limits]\ntip_min = [0.0, 0.0, 0.5]\ntip_max = [1.0, 1.0, 0.5]\n", "limits.tip_max[2]"),
         ("[executor]\nmove_velocity = 0.0\n", "executor.move_velocity"),
-        ("[executor]\ntransfer_q = [0.0, 0.0, 0.0, 0.0, 0.0, 7.0]\n", "executor.transfer_q[5]"),
+        ("[executor]\ntransfer_hold_s = -1.0\n", "executor.transfer_hold_s"),
         ("[rt]\npriority = 120\n", "rt.priority"),
         ("[rt]\ncpu = -2\n", "rt.cpu"),
     ];

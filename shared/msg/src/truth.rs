@@ -28,6 +28,8 @@ pub const REGION_BOWL: u8 = 1;
 pub const REGION_SPOON: u8 = 2;
 /// `chunk_region` of a chunk out of the bowl (spilled or eaten).
 pub const REGION_OUT: u8 = 3;
+/// Chunk region: eaten (taken at the bite-transfer pose; it has left the world).
+pub const REGION_EATEN: u8 = 4;
 
 /// The ground truth of one simulated frame.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
@@ -53,7 +55,8 @@ pub struct SimTruth {
     pub chunk_centre: [[f64; 3]; MAX_TRUTH_CHUNKS],
     /// Each listed chunk's visible pixels in the frame.
     pub chunk_px: [u32; MAX_TRUTH_CHUNKS],
-    /// Each listed chunk's place: [`REGION_BOWL`], [`REGION_SPOON`], [`REGION_OUT`].
+    /// Each listed chunk's place: [`REGION_BOWL`], [`REGION_SPOON`], [`REGION_OUT`],
+    /// [`REGION_EATEN`].
     pub chunk_region: [u8; MAX_TRUTH_CHUNKS],
     /// 1 for each listed chunk that lost a joint.
     pub chunk_broken: [u8; MAX_TRUTH_CHUNKS],

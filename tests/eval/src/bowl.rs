@@ -176,6 +176,14 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                             bowl_done: cmd.kind == CommandKind::BowlDone as u32,
                             turn_bowl: o.decision.turn_bowl,
                         };
+                        tracing::debug!(
+                            setup = task.setup.name,
+                            bowl = task.bowl,
+                            t = rig.time_s(),
+                            action = ?o.decision.action,
+                            why = o.decision.why,
+                            "decision"
+                        );
                         delivery = Some((now + latency_ns, cmd, out));
                         decided_for = st.state_since_ns;
                         decisions += 1;
@@ -207,6 +215,16 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
         if let Some(out) = outstanding {
             if st.last_finished >= out.sequence {
                 outstanding = None;
+                let t = rig.world.tally();
+                tracing::debug!(
+                    t = rig.time_s(),
+                    eaten = t.eaten_fraction(),
+                    spilled = t.spill_fraction(),
+                    in_bowl = t.in_bowl / t.initial.max(1e-12),
+                    bites = t.bites.len(),
+                    broken = t.chunks_broken,
+                    "command done"
+                );
                 if out.bowl_done {
                     policy_done = true;
                     ended = "the policy declared the bowl done";
@@ -242,15 +260,29 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
         }
     }
     ctx.pipeline = pipeline;
+    if std::env::var_os("LAVA_EVAL_DEBUG").is_some() {
+        let w = &rig.world;
+        let pose = w.spoon().pose;
+        for (ci, c) in w.chunks().iter().enumerate() {
+            for &b in &c.bodies {
+                let body = &w.food()[b];
+                let p = w.food_centre(body);
+                let t = pose.inverse_transform_point(&p);
+                let bp = w.bowl().to_bowl(&p);
+                eprintln!("chunk {ci} eaten {} region {:?} tip ({:.3},{:.3},{:.3}) bowl ({:.3},{:.3},{:.3})", c.eaten, w.region(body), t.x, t.y, t.z, bp.x, bp.y, bp.z);
+            }
+        }
+    }
     let tally = rig.world.tally();
     let status = *rig.status();
     let row = crate::outcome::row(
         task,
         &tally,
+        &world_cfg.success,
         &crate::outcome::RunFacts {
             cleared_at,
             time_s: rig.time_s(),
-            attempts: status.scoops as u32,
+            attempts: tally.attempts as u32,
             decisions,
             vision_errors: errors,
             refused,

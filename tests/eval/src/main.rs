@@ -132,6 +132,7 @@ fn main() -> anyhow::Result<()> {
                 seed: rows.first().map_or(0, |r| r.seed),
                 wall_s: 0.0,
                 jobs: 0,
+                success: lava_config::WorldConfig::default().success,
             };
             write_all(&out, &rows, &info)?;
             println!("merged {} bowls into {}", rows.len(), out.display());
@@ -184,6 +185,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         lava_config::from_file_or_default::<lava_config::WorkcellFile>(args.workcell.as_deref())?;
     let controller = lava_config::load_controller(args.controller.as_deref(), &workcell)?;
     let world = lava_config::load_world(args.world.as_deref(), &workcell)?;
+    let base_success = world.success;
     let eval = lava_config::from_file_or_default::<lava_config::EvalFile>(args.eval.as_deref())?;
     let vision = lava_config::VisionConfig::default();
     let library = match &args.library {
@@ -270,6 +272,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
                     seed: args.seed,
                     wall_s: started.elapsed().as_secs_f64(),
                     jobs: args.jobs,
+                    success: base_success,
                 };
                 if let Err(e) = write_all(&args.out, &rows, &info) {
                     *slot = Some(e);

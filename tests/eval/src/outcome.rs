@@ -1,17 +1,12 @@
 //! A bowl's result row from the world's tally and what the run saw.
 //!
-//! Owns [`RunFacts`] and [`row`]. Success as the paper defines it: "the successful scooping of
-//! food items from a bowl without spillage and breakage and successful long-horizon food
-//! acquisition by clearing the bowl efficiently. Instances where some spillage occurs are
-//! considered partial success." Here: success = cleared, spillage at most
-//! [`SPILL_TOLERANCE`] of the food and no chunk broken; partial = cleared with more spillage or
-//! a broken chunk; failure = not cleared within the budget.
+//! Owns [`RunFacts`] and [`row`]. The outcome is the simulator's own
+//! ([`lava_sim::scene::Outcome`], thresholds in `[success]` of `config/world.toml`, defined in
+//! one place: [`lava_config::SuccessThresholds`]), so the harness and `sim tally` agree.
 
 use crate::bowl::{BowlRow, BowlTask};
+use lava_config::SuccessThresholds;
 use lava_sim::scene::Tally;
-
-/// Spillage below this fraction of the food counts as none (a stray grain).
-pub const SPILL_TOLERANCE: f64 = 0.01;
 
 /// What the run itself saw.
 #[derive(Debug, Clone, Copy)]
@@ -39,19 +34,16 @@ pub struct RunFacts {
 }
 
 /// The row of one bowl.
-pub fn row(task: &BowlTask, tally: &Tally, f: &RunFacts) -> BowlRow {
-    let initial = tally.initial.max(1e-12);
-    let spill = tally.spilled / initial;
-    let eaten: f64 = tally.bites.iter().map(|b| b.mass).sum();
-    let cleared = f.cleared_at.is_some() || tally.cleared;
-    let outcome = if !cleared {
-        "failure"
-    } else if spill <= SPILL_TOLERANCE && tally.chunks_broken == 0 {
-        "success"
-    } else {
-        "partial"
-    };
-    let bites = tally.bites.iter().filter(|b| b.mass > 0.0).count() as u32;
+pub fn row(
+    task: &BowlTask,
+    tally: &Tally,
+    thresholds: &SuccessThresholds,
+    f: &RunFacts,
+) -> BowlRow {
+    let outcome = tally.outcome(thresholds).name();
+    let cleared = tally.cleared;
+    let eaten = tally.eaten;
+    let bites = tally.bites.len() as u32;
     BowlRow {
         policy: task.policy.name().to_owned(),
         setup: task.setup.name.to_owned(),
@@ -68,11 +60,11 @@ pub fn row(task: &BowlTask, tally: &Tally, f: &RunFacts) -> BowlRow {
         } else {
             0.0
         },
-        eaten_fraction: eaten / initial,
-        spill_fraction: spill,
+        eaten_fraction: tally.eaten_fraction(),
+        spill_fraction: tally.spill_fraction(),
         chunks: tally.chunks as u32,
         broken: tally.chunks_broken as u32,
-        interventions: 0,
+        interventions: tally.interventions as u32,
         decisions: f.decisions,
         vision_errors: f.vision_errors,
         refused: f.refused,

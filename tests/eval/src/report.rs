@@ -22,6 +22,8 @@ pub struct RunInfo {
     pub wall_s: f64,
     /// Jobs.
     pub jobs: usize,
+    /// The outcome thresholds the rows were classified with.
+    pub success: lava_config::SuccessThresholds,
 }
 
 fn pct(v: f64) -> String {
@@ -147,8 +149,10 @@ pub fn write_report(
     );
     let _ = writeln!(
         out,
-        "Success as the paper defines it: the bowl cleared, without spillage (at most {} of the food) and without breakage; partial: cleared with spillage or breakage; failure: not cleared within the budget.\n",
-        pct(crate::outcome::SPILL_TOLERANCE)
+        "Success as the paper defines it (`[success]` of `config/world.toml`): the bowl cleared by bites (food left in the bowl at most the world's `cleared_fraction`), without spillage (at most {} of the food) and with at most {} broken chunks; partial: cleared with more spillage (at most {}) or breakage; failure: not cleared within the budget, or cleared by spilling. A bite is what the spoon holds at the bite-transfer pose; it leaves the world.\n",
+        pct(info.success.spill_tolerance),
+        info.success.max_broken,
+        pct(info.success.partial_spill_max)
     );
     let overall = summarise(rows, |_| "all".to_owned());
     let _ = writeln!(out, "## Overall\n");

@@ -1,9 +1,11 @@
 //! The dashboard server's command language (port 29999), sans-IO: one line in, one line out.
 //!
 //! Replies end in `\n` only (ur_rtde does not strip `\r`) and use the real controller's exact
-//! words where clients compare them (`Stopped`, `Protective stop releasing`). Two commands
-//! exist only in the simulator, for tests: `sim stats` (counters as `key=value` pairs) and
-//! `sim protective stop` (injects a protective stop).
+//! words where clients compare them (`Stopped`, `Protective stop releasing`). Some commands
+//! exist only in the simulator, for tests: `sim stats` (counters as `key=value` pairs),
+//! `sim protective stop` (injects a protective stop), and the bowl world's `sim tally`,
+//! `sim load NAME [SEED]` and `sim rotate bowl DEG` ([`crate::scene::commands`], answered by
+//! the server outside the robot's lock).
 
 use crate::shared_robot::SharedRobot;
 use lava_rtde::robot_modes::{RUNTIME_PLAYING, SAFETY_MODE_PROTECTIVE_STOP};

@@ -1,4 +1,5 @@
-//! `lava-sim`: the simulated UR5e. `lava-sim serve [--config FILE] [--bind ADDR]`;
+//! `lava-sim`: the simulated UR5e. `lava-sim serve [--config FILE] [--bind ADDR] [--world FILE]
+//! [--setup NAME [--seed S]]` (a meal of `lava_sim::meal`: tofu-3, tofu-4, cereal-2cm, ...);
 //! `lava-sim dataset --task scoopnet|targetnet|depthnet --n N --seed S --out DIR [--world FILE]`;
 //! `lava-sim render-docs --out DIR [--world FILE]` (one image per food kind with its masks).
 
@@ -35,6 +36,13 @@ enum Command {
         /// Serve the arm only: no bowl world, no camera.
         #[arg(long, conflicts_with = "world")]
         no_world: bool,
+        /// Start with a bowl of this set-up (tofu-3, tofu-4, cereal-2cm, ... see `lava_sim::meal`)
+        /// instead of the world file's food.
+        #[arg(long, conflicts_with = "no_world")]
+        setup: Option<String>,
+        /// The set-up's seed (placement of chunks and grains).
+        #[arg(long, default_value_t = 1, requires = "setup")]
+        seed: u64,
         /// Camera frames per second published over iceoryx2.
         #[arg(long, default_value_t = 10.0)]
         camera_hz: f64,
@@ -81,6 +89,13 @@ enum Command {
         #[arg(long)]
         workcell: Option<PathBuf>,
     },
+}
+
+/// The set-ups `--setup` accepts.
+fn setup_names() -> String {
+    let mut names: Vec<&str> = lava_sim::meal::all().iter().map(|s| s.name).collect();
+    names.push(lava_sim::meal::DEMO.name);
+    names.join(", ")
 }
 
 fn world_config(
@@ -140,6 +155,8 @@ fn main() -> anyhow::Result<()> {
             world,
             workcell,
             no_world,
+            setup,
+            seed,
             camera_hz,
             camera_service,
             truth_service,
@@ -158,11 +175,25 @@ fn main() -> anyhow::Result<()> {
             let _scene = if no_world {
                 None
             } else {
-                let wcfg = world_config(&world, &workcell)?;
+                let base = world_config(&world, &workcell)?;
+                let (wcfg, setup_name) = match &setup {
+                    Some(name) => {
+                        let meal = lava_sim::meal::parse(name).with_context(|| {
+                            format!("--setup: unknown set-up '{name}' (one of {})", setup_names())
+                        })?;
+                        (meal.world(&base, seed), name.clone())
+                    }
+                    None => (base.clone(), "custom".to_owned()),
+                };
                 let bowl = lava_sim::scene::BowlWorld::new(&wcfg)
                     .context("cannot build the bowl world")?;
                 let scene = lava_sim::scene::RealtimeScene::spawn(server.robot.clone(), bowl)
                     .context("cannot start the physics thread")?;
+                server.attach_scene(lava_sim::server::SceneLink {
+                    world: scene.world.clone(),
+                    base,
+                    setup: setup_name,
+                });
                 let feed = lava_sim::camera::feed::CameraFeed::spawn(
                     server.robot.clone(),
                     scene.world.clone(),

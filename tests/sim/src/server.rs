@@ -8,11 +8,12 @@
 //! others are not affected.
 
 use crate::dashboard;
+use crate::scene::{commands, BowlWorld};
 use crate::program;
 use crate::session::{ConnId, Session, SessionError};
 use crate::shared_robot::SharedRobot;
 use crate::ticker::{self, TickSignal};
-use lava_config::SimConfig;
+use lava_config::{SimConfig, WorldConfig};
 use lava_rtde::{
     clip_to_field, MessageLevel, ProtocolVersion, ServerMessage, StreamBuffer, TextMessage,
     DEFAULT_MAX_PACKAGE,
@@ -28,11 +29,25 @@ pub const TRUNCATION_TIMEOUT: Duration = Duration::from_millis(500);
 /// Bytes queued for a client that does not read before it counts as gone.
 const MAX_BACKLOG: usize = 1 << 20;
 
+/// The bowl world the dashboard's `sim tally|load|rotate bowl` commands act on.
+#[derive(Debug)]
+pub struct SceneLink {
+    /// The world (the physics thread's).
+    pub world: Arc<Mutex<BowlWorld>>,
+    /// The world configuration set-ups are built on.
+    pub base: WorldConfig,
+    /// The set-up loaded now.
+    pub setup: String,
+}
+
+type SceneSlot = Arc<Mutex<Option<SceneLink>>>;
+
 /// A running simulator.
 #[derive(Debug)]
 pub struct Server {
     /// The shared state.
     pub robot: Arc<Mutex<SharedRobot>>,
+    scene: SceneSlot,
     stop: Arc<AtomicBool>,
     /// Addresses actually bound: RTDE, dashboard, secondary, real-time.
     pub addrs: [SocketAddr; 4],
@@ -40,6 +55,7 @@ pub struct Server {
 
 struct Shared {
     robot: Arc<Mutex<SharedRobot>>,
+    scene: SceneSlot,
     signal: Arc<TickSignal>,
     stop: Arc<AtomicBool>,
     next_id: AtomicU64,
@@ -67,8 +83,10 @@ impl Server {
         let max_rtde_clients = cfg.max_rtde_clients;
         let robot = Arc::new(Mutex::new(SharedRobot::new(crate::robot::Robot::new(cfg))));
         let stop = Arc::new(AtomicBool::new(false));
+        let scene: SceneSlot = Arc::new(Mutex::new(None));
         let shared = Arc::new(Shared {
             robot: robot.clone(),
+            scene: scene.clone(),
             signal: Arc::new(TickSignal::default()),
             stop: stop.clone(),
             next_id: AtomicU64::new(1),
@@ -86,7 +104,19 @@ impl Server {
         accept_loop(dash, shared.clone(), "dashboard", serve_dashboard)?;
         accept_loop(secondary, shared.clone(), "secondary", serve_script)?;
         accept_loop(realtime, shared, "realtime", serve_script)?;
-        Ok(Server { robot, stop, addrs })
+        Ok(Server {
+            robot,
+            scene,
+            stop,
+            addrs,
+        })
+    }
+
+    /// Lets the dashboard's bowl-world commands act on `link`.
+    pub fn attach_scene(&self, link: SceneLink) {
+        if let Ok(mut slot) = self.scene.lock() {
+            *slot = Some(link);
+        }
     }
 
     /// Stops the clock (connections end with the process).
@@ -288,12 +318,18 @@ fn serve_dashboard(stream: TcpStream, _id: ConnId, shared: &Shared) -> io::Resul
     let reader = BufReader::new(stream);
     for line in reader.lines() {
         let line = line?;
-        let reply = {
-            let mut w = shared
-                .robot
-                .lock()
-                .map_err(|_| io::Error::other("robot lock poisoned"))?;
-            dashboard::answer(&line, &mut w)
+        let reply = match scene_answer(&line, shared)? {
+            Some(text) => dashboard::Reply {
+                line: text,
+                close: false,
+            },
+            None => {
+                let mut w = shared
+                    .robot
+                    .lock()
+                    .map_err(|_| io::Error::other("robot lock poisoned"))?;
+                dashboard::answer(&line, &mut w)
+            }
         };
         writeln!(writer, "{}", reply.line)?;
         if reply.close {
@@ -301,6 +337,33 @@ fn serve_dashboard(stream: TcpStream, _id: ConnId, shared: &Shared) -> io::Resul
         }
     }
     Ok(())
+}
+
+fn poisoned() -> io::Error {
+    io::Error::other("simulator lock poisoned")
+}
+
+/// A bowl-world command, answered with one lock at a time (robot, then world) so that the
+/// physics and camera threads never wait on a lock held across another.
+fn scene_answer(line: &str, shared: &Shared) -> io::Result<Option<String>> {
+    if !commands::is_scene_command(line) {
+        return Ok(None);
+    }
+    let q = shared.robot.lock().map_err(|_| poisoned())?.robot.arm().q();
+    let mut slot = shared.scene.lock().map_err(|_| poisoned())?;
+    let Some(link) = slot.as_mut() else {
+        return Ok(Some(
+            "error: no bowl world (lava-sim serve was started with --no-world)".to_owned(),
+        ));
+    };
+    let mut world = link.world.lock().map_err(|_| poisoned())?;
+    Ok(commands::answer(
+        line,
+        &mut world,
+        &link.base,
+        &mut link.setup,
+        &q,
+    ))
 }
 
 /// A script socket: collects text until it holds a whole program (a last line `end`), then

@@ -157,7 +157,7 @@ pub fn world_primitives(world: &BowlWorld, look: &Randomisation) -> Vec<Primitiv
     }
     // Food. Soup broth is translucent: its tofu shows through.
     let soup = world.config().food.kind == lava_config::FoodKind::SoupTofu;
-    for body in world.food() {
+    for body in world.food().iter().filter(|b| !b.eaten) {
         let colour = look.food(body.kind);
         let id = body
             .chunk

@@ -11,7 +11,8 @@ use crate::scene::bowl_world::Region;
 use crate::scene::BowlWorld;
 use lava_config::{FoodKind, PrimitiveClass};
 use lava_msg::truth::{
-    MAX_TRUTH_CHUNKS, PRIMITIVE_DEEP, PRIMITIVE_WIDE, REGION_BOWL, REGION_OUT, REGION_SPOON,
+    MAX_TRUTH_CHUNKS, PRIMITIVE_DEEP, PRIMITIVE_WIDE, REGION_BOWL, REGION_EATEN, REGION_OUT,
+    REGION_SPOON,
 };
 use lava_msg::{Header, SimTruth};
 
@@ -70,11 +71,13 @@ pub fn take_truth(world: &BowlWorld, sequence: u64, capture_ns: u64) -> SimTruth
             match world.region(body) {
                 Region::Bowl => in_bowl += 1,
                 Region::Spoon => in_spoon += 1,
-                Region::Spilled => {}
+                Region::Spilled | Region::Eaten => {}
             }
         }
         truth.chunk_centre[i] = centre;
-        truth.chunk_region[i] = if 2 * in_bowl > cells.len() {
+        truth.chunk_region[i] = if chunk.eaten {
+            REGION_EATEN
+        } else if 2 * in_bowl > cells.len() {
             REGION_BOWL
         } else if 2 * in_spoon > cells.len() {
             REGION_SPOON

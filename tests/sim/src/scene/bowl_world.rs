@@ -3,7 +3,9 @@
 //!
 //! Invariants: one call of [`BowlWorld::step`] advances the world by exactly `physics.dt`;
 //! the spoon is posed before the step (from joints or a tip pose); broken joints are removed
-//! right after the step that broke them; the food list never changes length.
+//! right after the step that broke them; the food list never changes length: a bite's food is
+//! marked eaten and disabled in the physics, never removed, so spoon + bowl + spilled + eaten
+//! is always the initial mass and each body is eaten at most once.
 
 use crate::scene::bowl::{bowl_pose, BowlBody};
 use crate::scene::error::SceneError;
@@ -27,8 +29,12 @@ pub struct BowlWorld {
     initial: f64,
     steps: u64,
     lift: LiftTracker,
+    lifts: usize,
+    interventions: usize,
     bites: Vec<Bite>,
     tool: Ur5e,
+    transfer_tip: Point3<f64>,
+    at_transfer: bool,
 }
 
 impl std::fmt::Debug for BowlWorld {
@@ -76,8 +82,14 @@ impl BowlWorld {
             );
         let spoon = Spoon::insert(&mut physics, &cfg.spoon, park);
         let initial = spawned.bodies.iter().map(|b| b.mass).sum();
+        let tool = Ur5e::with_tool_length(cfg.spoon.length);
+        let transfer_tip = Point3::from(tool.tool_pose(&cfg.transfer_q).translation.vector);
         Ok(BowlWorld {
-            tool: Ur5e::with_tool_length(cfg.spoon.length),
+            tool,
+            transfer_tip,
+            at_transfer: false,
+            lifts: 0,
+            interventions: 0,
             cfg: cfg.clone(),
             physics,
             bowl,
@@ -172,18 +184,80 @@ impl BowlWorld {
             b.depth,
             self.cfg.lift_height,
         ) {
-            let (mass, chunks) = self.spoon_contents();
-            self.bites.push(Bite {
-                time: self.time(),
-                mass,
-                chunks,
-            });
+            self.lifts += 1;
+        }
+        self.watch_transfer();
+    }
+
+    /// The spoon tip's position at the bite-transfer pose (base frame).
+    pub fn transfer_tip(&self) -> Point3<f64> {
+        self.transfer_tip
+    }
+
+    /// Takes a bite when the tip arrives within `transfer_radius` of the transfer position;
+    /// the next bite needs the tip to leave twice that radius first.
+    fn watch_transfer(&mut self) {
+        let tip = Point3::from(self.spoon.pose.translation.vector);
+        let d = (tip - self.transfer_tip).norm();
+        if d > 2.0 * self.cfg.transfer_radius {
+            self.at_transfer = false;
+        } else if !self.at_transfer && d <= self.cfg.transfer_radius {
+            self.at_transfer = true;
+            self.take_bite();
         }
     }
 
+    /// The person takes what the spoon holds: loose food whose centre is in the dish, and
+    /// every chunk with at least half of its cells there (a chunk is eaten whole). The food
+    /// is marked eaten and disabled; a bite with nothing in the spoon is not recorded.
+    pub fn take_bite(&mut self) {
+        let above = self.particle_scale();
+        let held: Vec<bool> = self
+            .food
+            .iter()
+            .map(|b| !b.eaten && self.spoon.holds(&self.food_centre(b), above))
+            .collect();
+        let mut eat: Vec<usize> = (0..self.food.len())
+            .filter(|&i| held[i] && self.food[i].chunk.is_none())
+            .collect();
+        let mut chunks = 0;
+        for chunk in self.chunks.iter_mut().filter(|c| !c.eaten) {
+            let n = chunk.bodies.iter().filter(|&&b| held[b]).count();
+            if n > 0 && 2 * n >= chunk.bodies.len() {
+                chunk.eaten = true;
+                eat.extend(chunk.bodies.iter().copied());
+                chunks += 1;
+            }
+        }
+        if eat.is_empty() {
+            return;
+        }
+        let mut mass = 0.0;
+        for i in eat {
+            let body = &mut self.food[i];
+            mass += body.mass;
+            body.eaten = true;
+            let rb = &mut self.physics.bodies[body.handle];
+            rb.set_linvel(rapier3d::math::Vector::ZERO, false);
+            rb.set_angvel(rapier3d::math::Vector::ZERO, false);
+            rb.set_enabled(false);
+        }
+        self.bites.push(Bite {
+            time: self.time(),
+            mass,
+            chunks,
+        });
+    }
+
+    /// Times a person turned the bowl ([`BowlWorld::rotate_contents`]).
+    pub fn interventions(&self) -> usize {
+        self.interventions
+    }
+
     /// A person turns the bowl by `angle` (rad) about its vertical axis: the food in the bowl
-    /// turns with it, at rest.
+    /// turns with it, at rest. Counted as an intervention.
     pub fn rotate_contents(&mut self, angle: f64) {
+        self.interventions += 1;
         let turn = self.bowl.pose
             * Isometry3::rotation(nalgebra::Vector3::z() * angle)
             * self.bowl.pose.inverse();
@@ -212,7 +286,7 @@ impl BowlWorld {
     fn break_joints(&mut self) {
         let dt = self.physics.integration_parameters.dt;
         let limit = self.cfg.food.break_force as f32 * dt;
-        for chunk in &mut self.chunks {
+        for chunk in self.chunks.iter_mut().filter(|c| !c.eaten) {
             let before = chunk.joints.len();
             let physics = &mut self.physics;
             let peak = &mut chunk.peak_force;
@@ -240,23 +314,11 @@ impl BowlWorld {
         4.0 * self.cfg.food.particle_radius
     }
 
-    fn spoon_contents(&self) -> (f64, usize) {
-        let above = self.particle_scale();
-        let mut mass = 0.0;
-        let mut chunks = std::collections::BTreeSet::new();
-        for b in &self.food {
-            if self.spoon.holds(&self.food_centre(b), above) {
-                mass += b.mass;
-                if let Some(c) = b.chunk {
-                    chunks.insert(c);
-                }
-            }
-        }
-        (mass, chunks.len())
-    }
-
     /// Where a food body is now.
     pub fn region(&self, body: &FoodBody) -> Region {
+        if body.eaten {
+            return Region::Eaten;
+        }
         let p = self.food_centre(body);
         if self.spoon.holds(&p, self.particle_scale()) {
             Region::Spoon
@@ -269,12 +331,13 @@ impl BowlWorld {
 
     /// The measurements now.
     pub fn tally(&self) -> Tally {
-        let (mut in_spoon, mut in_bowl, mut spilled) = (0.0, 0.0, 0.0);
+        let (mut in_spoon, mut in_bowl, mut spilled, mut eaten) = (0.0, 0.0, 0.0, 0.0);
         for b in &self.food {
             match self.region(b) {
                 Region::Spoon => in_spoon += b.mass,
                 Region::Bowl => in_bowl += b.mass,
                 Region::Spilled => spilled += b.mass,
+                Region::Eaten => eaten += b.mass,
             }
         }
         Tally {
@@ -283,11 +346,14 @@ impl BowlWorld {
             in_spoon,
             in_bowl,
             spilled,
+            eaten,
             chunks: self.chunks.len(),
             chunks_broken: self.chunks.iter().filter(|c| c.broken).count(),
+            chunks_eaten: self.chunks.iter().filter(|c| c.eaten).count(),
             bites: self.bites.clone(),
-            attempts: self.bites.len(),
-            cleared: in_bowl <= self.cfg.cleared_fraction * self.initial,
+            attempts: self.lifts,
+            interventions: self.interventions,
+            cleared: in_bowl + in_spoon <= self.cfg.cleared_fraction * self.initial,
         }
     }
 
@@ -353,6 +419,8 @@ pub enum Region {
     Spoon,
     /// In the bowl.
     Bowl,
-    /// Neither.
+    /// Neither: on the table, dropped from the spoon, in the air outside the bowl.
     Spilled,
+    /// Taken as a bite at the transfer pose.
+    Eaten,
 }

@@ -52,6 +52,8 @@ pub struct FoodBody {
     pub chunk: Option<usize>,
     /// What it is (soup with tofu has water bodies and tofu bodies).
     pub kind: FoodKind,
+    /// Taken as a bite at the transfer pose: disabled in the physics, drawn nowhere.
+    pub eaten: bool,
 }
 
 /// A chunk: one instance for ground truth and breakage.
@@ -65,6 +67,8 @@ pub struct Chunk {
     pub joints: Vec<ImpulseJointHandle>,
     /// Whether a joint has broken.
     pub broken: bool,
+    /// Eaten as a whole (its joints are no longer watched).
+    pub eaten: bool,
     /// Largest force seen on any of its joints, N.
     pub peak_force: f64,
 }
@@ -153,6 +157,7 @@ impl Spawner<'_> {
             shape,
             chunk,
             kind,
+            eaten: false,
         });
         (self.out.bodies.len() - 1, handle)
     }
@@ -185,6 +190,7 @@ impl Spawner<'_> {
             bodies: vec![index],
             joints: Vec::new(),
             broken: false,
+            eaten: false,
             peak_force: 0.0,
         });
     }
@@ -250,6 +256,7 @@ impl Spawner<'_> {
             bodies,
             joints,
             broken: false,
+            eaten: false,
             peak_force: 0.0,
         });
     }

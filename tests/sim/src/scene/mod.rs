@@ -16,8 +16,9 @@
 //!   physics step ([`BowlWorld::set_joints`]), so whatever the controller streams is what
 //!   scoops.
 //! * Every piece of food is a dynamic rigid body with a fixed mass; food is never created or
-//!   destroyed after the world is built, so the three regions of [`tally`] (spoon, bowl,
-//!   spilled) partition the initial mass at every step.
+//!   destroyed after the world is built, so the four regions of [`tally`] (spoon, bowl,
+//!   spilled, eaten) partition the initial mass at every step. A bite's food is marked eaten
+//!   and disabled in the physics (not drawn, not simulated), never deleted.
 //! * Same configuration (seed included), same sequence of spoon poses: same state, bit for bit
 //!   (rapier is deterministic on one machine; nothing here reads a clock or an unseeded RNG).
 //!
@@ -44,10 +45,17 @@
 //! * in the bowl: otherwise, food whose centre is inside the bowl's inner volume (radius of the
 //!   wall at that height plus 3 mm, from the bottom to 5 cm above the rim);
 //! * spilled: all other food (on the table, on the floor, in the air outside the bowl);
-//! * a bite: the food in the spoon when a lift ends: the tip was below the rim inside the bowl
-//!   and then rose `measure.lift_height` above the rim; each lift is one attempt;
+//! * an attempt: a lift: the tip was below the rim inside the bowl and then rose
+//!   `measure.lift_height` above the rim;
+//! * a bite: the food in the spoon when the tip arrives within `measure.transfer_radius` of
+//!   its position at the workcell's bite-transfer pose: loose food in the dish and every chunk
+//!   with at least half its cells there; it is counted (mass, chunks, time) and eaten: it
+//!   leaves the world, so nothing is eaten twice;
+//! * eaten: the sum of the bites; spilled food is never eaten and never counts as cleared;
 //! * chunks broken: chunks that lost at least one joint;
-//! * bowl cleared: food in the bowl at most `measure.cleared_fraction` of the initial food;
+//! * bowl cleared: food in the bowl and the spoon at most `measure.cleared_fraction` of the
+//!   initial food; the outcome (success, partial, failure) is [`tally::Outcome`], with the
+//!   thresholds of `[success]` in `config/world.toml`;
 //! * time: simulated seconds since the world was built.
 //!
 //! # Performance
@@ -56,6 +64,7 @@
 
 pub mod bowl;
 pub mod bowl_world;
+pub mod commands;
 pub mod convert;
 pub mod driver;
 pub mod error;
@@ -71,4 +80,4 @@ pub use driver::{RealtimeScene, SceneDriver};
 pub use error::SceneError;
 pub use food::{FoodBody, FoodShape};
 pub use script::TipScript;
-pub use tally::{Bite, Tally};
+pub use tally::{Bite, Outcome, Tally};

@@ -16,6 +16,10 @@ use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBo
 /// Plate thickness, m.
 const PLATE: f64 = 0.003;
 
+/// How far outside the dish (below its floor, beyond its edges and tip) a food centre still
+/// rides with the spoon, m: about one tofu cell.
+pub const STUCK_MARGIN: f64 = 0.012;
+
 /// The spoon in the physics world.
 #[derive(Debug, Clone)]
 pub struct Spoon {
@@ -93,15 +97,17 @@ impl Spoon {
         body.set_next_kinematic_position(to_pose(&pose));
     }
 
-    /// Whether a base-frame point is inside the dish's holding volume (the dish footprint, up
-    /// to two particle diameters `above` the rim).
+    /// Whether a base-frame point is inside the dish's holding volume: the dish footprint up
+    /// to two particle diameters `above` the rim, grown by [`STUCK_MARGIN`] on the other sides
+    /// so that food wedged against the dish's back, edge or tip (where the kinematic spoon
+    /// pressed it) counts as carried by the spoon, as it is.
     pub fn holds(&self, p: &Point3<f64>, above: f64) -> bool {
         let t = self.pose.inverse_transform_point(p);
         let c = &self.cfg;
-        t.x >= -0.002
+        t.x >= -STUCK_MARGIN
             && t.x <= c.dish_rim + above
-            && t.y.abs() <= c.dish_width / 2.0 + 0.002
-            && t.z >= -c.dish_length - 0.002
-            && t.z <= 0.004
+            && t.y.abs() <= c.dish_width / 2.0 + STUCK_MARGIN
+            && t.z >= -c.dish_length - STUCK_MARGIN
+            && t.z <= STUCK_MARGIN
     }
 }

@@ -1,19 +1,21 @@
 //! The measurements taken from the physical state (defined in the docs of [`crate::scene`]).
 //!
-//! Owns [`Tally`], [`Bite`] and [`LiftTracker`]. Invariants: `in_spoon + in_bowl + spilled`
-//! is the sum of the masses of all food bodies, which equals `initial` because food is never
-//! created or destroyed; `attempts == bites.len()`.
+//! Owns [`Tally`], [`Bite`], [`Outcome`] and [`LiftTracker`]. Invariants:
+//! `in_spoon + in_bowl + spilled + eaten` is the sum of the masses of all food bodies, which
+//! equals `initial` because food is never created or destroyed (a bite's food is marked eaten);
+//! `eaten` is the sum of the bites' masses; a bowl cleared by spilling is never a success.
 
+use lava_config::SuccessThresholds;
 use serde::Serialize;
 
-/// One bite: the food in the spoon when a lift ended.
+/// One bite: the food in the spoon when it reached the bite-transfer pose.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Bite {
-    /// Simulated time of the end of the lift, s.
+    /// Simulated time the spoon reached the transfer pose, s.
     pub time: f64,
     /// Food mass in the spoon, kg.
     pub mass: f64,
-    /// Chunks with at least one body in the spoon.
+    /// Whole chunks eaten.
     pub chunks: usize,
 }
 
@@ -28,24 +30,71 @@ pub struct Tally {
     pub in_spoon: f64,
     /// Food mass left in the bowl now, kg.
     pub in_bowl: f64,
-    /// Food mass spilled now (neither in the spoon nor in the bowl), kg.
+    /// Food mass spilled now (neither in the spoon, nor in the bowl, nor eaten), kg.
     pub spilled: f64,
+    /// Food mass eaten (the sum of the bites), kg.
+    pub eaten: f64,
     /// Chunks in the world.
     pub chunks: usize,
     /// Chunks that lost at least one joint.
     pub chunks_broken: usize,
+    /// Chunks eaten.
+    pub chunks_eaten: usize,
     /// Bites taken, in order.
     pub bites: Vec<Bite>,
     /// Lifts out of the bowl (attempts).
     pub attempts: usize,
-    /// Whether the bowl is cleared (food left at most the configured fraction).
+    /// Times a person turned the bowl (`sim rotate bowl`).
+    pub interventions: usize,
+    /// Whether the bowl is cleared: food left in the bowl and the spoon at most
+    /// `measure.cleared_fraction` of the initial food.
     pub cleared: bool,
 }
 
+/// A bowl's outcome, as the paper defines it (thresholds: [`SuccessThresholds`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// Cleared by bites, no spillage (beyond a stray grain), no breakage.
+    Success,
+    /// Cleared, with some spillage or breakage.
+    Partial,
+    /// Not cleared, or cleared by spilling.
+    Failure,
+}
+
+impl Outcome {
+    /// The lower-case name (`success`, `partial`, `failure`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Success => "success",
+            Outcome::Partial => "partial",
+            Outcome::Failure => "failure",
+        }
+    }
+}
+
 impl Tally {
-    /// Food eaten so far: the sum of the bites, kg.
-    pub fn eaten(&self) -> f64 {
-        self.bites.iter().map(|b| b.mass).sum()
+    /// Spilled fraction of the initial food.
+    pub fn spill_fraction(&self) -> f64 {
+        self.spilled / self.initial.max(1e-12)
+    }
+
+    /// Eaten fraction of the initial food.
+    pub fn eaten_fraction(&self) -> f64 {
+        self.eaten / self.initial.max(1e-12)
+    }
+
+    /// The outcome now (a bowl that is not cleared yet is a failure).
+    pub fn outcome(&self, t: &SuccessThresholds) -> Outcome {
+        let spill = self.spill_fraction();
+        if !self.cleared || spill > t.partial_spill_max {
+            Outcome::Failure
+        } else if spill <= t.spill_tolerance && self.chunks_broken <= t.max_broken {
+            Outcome::Success
+        } else {
+            Outcome::Partial
+        }
     }
 }
 
