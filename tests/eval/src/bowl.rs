@@ -47,7 +47,7 @@ pub struct BowlRow {
     pub seed: u64,
     /// success, partial or failure.
     pub outcome: String,
-    /// Whether the bowl was cleared.
+    /// Whether the bowl was cleared (success or partial: emptied by bites).
     pub cleared: bool,
     /// Simulated time to clear, s (the whole run when not cleared).
     pub time_s: f64,
@@ -248,9 +248,9 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
             break;
         }
         if tick % TALLY_EVERY == 0 {
-            if rig.world.tally().cleared {
+            if rig.world.tally().bowl_empty {
                 cleared_at = Some(rig.time_s());
-                ended = "cleared";
+                ended = "the bowl is empty";
                 break;
             }
             if st.scoops >= u64::from(ctx.eval.max_attempts) {
@@ -274,7 +274,6 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
         }
     }
     let tally = rig.world.tally();
-    let status = *rig.status();
     let row = crate::outcome::row(
         task,
         &tally,

@@ -40,8 +40,9 @@ pub fn row(
     thresholds: &SuccessThresholds,
     f: &RunFacts,
 ) -> BowlRow {
-    let outcome = tally.outcome(thresholds).name();
-    let cleared = tally.cleared;
+    let outcome = tally.outcome(thresholds);
+    let cleared = outcome != lava_sim::scene::Outcome::Failure;
+    let outcome = outcome.name();
     let eaten = tally.eaten;
     let bites = tally.bites.len() as u32;
     BowlRow {

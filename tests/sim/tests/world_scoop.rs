@@ -31,13 +31,14 @@ fn scoop(w: &mut BowlWorld) -> Tally {
 }
 
 fn assert_conserved(t: &Tally) {
-    let sum = t.in_spoon + t.in_bowl + t.spilled;
+    let sum = t.in_spoon + t.in_bowl + t.spilled + t.eaten;
     assert!(
         (sum - t.initial).abs() <= 1e-9 * t.initial.max(1.0),
-        "bowl {} + spoon {} + spilled {} = {sum} != initial {}",
+        "bowl {} + spoon {} + spilled {} + eaten {} = {sum} != initial {}",
         t.in_bowl,
         t.in_spoon,
         t.spilled,
+        t.eaten,
         t.initial
     );
 }
@@ -63,7 +64,7 @@ fn a_scripted_scoop_of_cereal_lifts_food() {
     let mut w = world(FoodKind::Cereal, 0.02, 0);
     let t = scoop(&mut w);
     assert_eq!(t.attempts, 1, "{t:?}");
-    assert!(t.bites[0].mass > 0.0, "{t:?}");
+    assert!(t.in_spoon > 0.0, "{t:?}");
 }
 
 #[test]
@@ -98,7 +99,7 @@ fn a_scripted_scoop_of_each_food_kind_lifts_some_food() {
         };
         assert_conserved(&t);
         println!("{}: {t:?}", kind.name());
-        if t.attempts != 1 || t.bites[0].mass <= 0.0 {
+        if t.attempts != 1 || t.in_spoon <= 0.0 {
             failures.push(format!("{}: {t:?}", kind.name()));
         }
     }

@@ -353,7 +353,7 @@ impl BowlWorld {
             bites: self.bites.clone(),
             attempts: self.lifts,
             interventions: self.interventions,
-            cleared: in_bowl + in_spoon <= self.cfg.cleared_fraction * self.initial,
+            bowl_empty: in_bowl + in_spoon <= self.cfg.cleared_fraction * self.initial,
         }
     }
 

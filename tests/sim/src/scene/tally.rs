@@ -46,9 +46,10 @@ pub struct Tally {
     pub attempts: usize,
     /// Times a person turned the bowl (`sim rotate bowl`).
     pub interventions: usize,
-    /// Whether the bowl is cleared: food left in the bowl and the spoon at most
-    /// `measure.cleared_fraction` of the initial food.
-    pub cleared: bool,
+    /// Whether the bowl is empty: food left in the bowl and the spoon at most
+    /// `measure.cleared_fraction` of the initial food. Empty is not cleared: a bowl tipped onto
+    /// the table is empty and a failure ([`Tally::outcome`]).
+    pub bowl_empty: bool,
 }
 
 /// A bowl's outcome, as the paper defines it (thresholds: [`SuccessThresholds`]).
@@ -85,10 +86,11 @@ impl Tally {
         self.eaten / self.initial.max(1e-12)
     }
 
-    /// The outcome now (a bowl that is not cleared yet is a failure).
+    /// The outcome now (a bowl that is not empty yet is a failure; cleared means success or
+    /// partial: emptied by bites, with at most `partial_spill_max` spilled).
     pub fn outcome(&self, t: &SuccessThresholds) -> Outcome {
         let spill = self.spill_fraction();
-        if !self.cleared || spill > t.partial_spill_max {
+        if !self.bowl_empty || spill > t.partial_spill_max {
             Outcome::Failure
         } else if spill <= t.spill_tolerance && self.chunks_broken <= t.max_broken {
             Outcome::Success
