@@ -39,7 +39,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
     let library = TrajectoryLibrary::load(&args.library)
         .with_context(|| format!("loading the trajectory library {}", args.library.display()))?;
     let planner = Planner::new(library, planner_config(&cfg.workcell)).context("planner")?;
-    let worker = PlanWorker::new(planner, cfg.executor.lift_height);
+    let worker = PlanWorker::new(planner, &cfg.executor);
     let handoff = Arc::new(worker.new_handoff());
 
     let stop = Arc::new(AtomicBool::new(false));

@@ -77,6 +77,9 @@ pub struct PlanReady {
     pub end_q: [f64; 6],
     /// Joints with the spoon `lift_height` above the end (the lift's target).
     pub lift_q: [f64; 6],
+    /// Joints at the bite-transfer pose, solved nearest `lift_q` so that the move keeps the
+    /// dish up.
+    pub transfer_q: [f64; 6],
 }
 
 /// What the worker answered.
@@ -240,6 +243,7 @@ mod tests {
             duration: 1.5,
             end_q: [0.1; 6],
             lift_q: [0.2; 6],
+            transfer_q: [0.3; 6],
         };
         assert!(h.serve(|req, buf| {
             assert_eq!((req.sequence, req.slot), (1, Slot::B));
@@ -271,6 +275,7 @@ mod tests {
                         duration: req.sequence as f64,
                         end_q: [0.0; 6],
                         lift_q: [0.0; 6],
+                        transfer_q: [0.0; 6],
                     })
                 });
                 std::thread::yield_now();

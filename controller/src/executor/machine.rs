@@ -67,6 +67,7 @@ pub struct Executor {
     mode: Mode,
     motion_t: f64,
     target: [f64; 6],
+    transfer_q: [f64; 6],
     pending: Option<ValidCommand>,
     next_slot: Slot,
     last_sequence: u64,
@@ -92,6 +93,7 @@ impl Executor {
             mode: Mode::Start,
             motion_t: 0.0,
             target: [0.0; 6],
+            transfer_q: [0.0; 6],
             pending: None,
             next_slot: Slot::A,
             last_sequence: 0,
@@ -268,6 +270,7 @@ impl Executor {
     fn execute(&mut self, sequence: u64, slot: Slot, ready: PlanReady, te: f64, t: f64) -> Next {
         if te >= ready.duration {
             self.target = ready.end_q;
+            self.transfer_q = ready.transfer_q;
             self.start_move(sequence, ControllerState::Lift, ready.lift_q, t);
             return Next::Again;
         }
@@ -295,7 +298,7 @@ impl Executor {
         self.target = motion.to;
         match stage {
             ControllerState::Lift => {
-                let to = self.params.transfer_q;
+                let to = self.transfer_q;
                 self.start_move(sequence, ControllerState::MoveToTransfer, to, t);
             }
             ControllerState::MoveToTransfer => {

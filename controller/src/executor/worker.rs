@@ -1,14 +1,18 @@
 //! [`PlanWorker`]: the planner side of the [`PlanHandoff`], run on its own (non-real-time)
 //! thread. It turns a request into a `lava_bc` primitive, plans into the requested buffer,
-//! and works out the lift target (the spoon `lift_height` straight above the trajectory's end).
+//! and works out the lift target (the spoon `lift_height` straight above the trajectory's end)
+//! and the joints of the bite-transfer pose nearest that lift (the same arm configuration, so
+//! the joint move between them keeps the dish up).
 //!
 //! Invariant: a refused plan is logged here, off the real-time thread, and answered with
 //! `ready: None`; the worker never touches a buffer it was not handed.
 
 use super::handoff::{PlanHandoff, PlanReady, PlanRequest};
 use lava_bc::{BowlPose, PlannedTrajectory, Planner, Primitive};
+use lava_config::executor::ExecutorParams;
 use lava_kinematics::Ur5e;
 use lava_msg::CommandKind;
+use nalgebra::{Isometry3, Translation3};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
@@ -23,11 +27,18 @@ pub struct PlanWorker {
     planner: Planner,
     arm: Ur5e,
     lift_height: f64,
+    transfer: Isometry3<f64>,
 }
 
 impl PlanWorker {
-    /// A worker for `planner`, lifting the spoon `lift_height` m after each primitive.
-    pub fn new(planner: Planner, lift_height: f64) -> Self {
+    /// A worker for `planner`, lifting the spoon `params.lift_height` m after each primitive
+    /// and carrying it to `params.transfer`.
+    pub fn new(planner: Planner, params: &ExecutorParams) -> Self {
+        let t = params.transfer;
+        let transfer = Isometry3::from_parts(
+            Translation3::new(t.tip[0], t.tip[1], t.tip[2]),
+            lava_bc::spoon::spoon_orientation(t.yaw, t.pitch),
+        );
         let arm = Ur5e {
             tool: planner.config().tool.to_isometry(),
             limits: planner.config().joint_limits,
@@ -36,7 +47,8 @@ impl PlanWorker {
         PlanWorker {
             planner,
             arm,
-            lift_height,
+            lift_height: params.lift_height,
+            transfer,
         }
     }
 
@@ -87,6 +99,13 @@ impl PlanWorker {
                 return None;
             }
         };
+        let transfer_q = match self.arm.inverse_tool(&self.transfer, &lift_q) {
+            Ok(q) => q,
+            Err(e) => {
+                tracing::warn!(sequence = req.sequence, "no bite-transfer pose: {e}");
+                return None;
+            }
+        };
         tracing::info!(
             sequence = req.sequence,
             duration = summary.duration,
@@ -97,6 +116,7 @@ impl PlanWorker {
             duration: summary.duration,
             end_q,
             lift_q,
+            transfer_q,
         })
     }
 

@@ -49,7 +49,7 @@ impl Rig {
 
     pub fn with_config(cfg: ControllerConfig) -> Rig {
         let planner = Planner::new(library(), PlannerConfig::default()).unwrap();
-        let worker = PlanWorker::new(planner, cfg.executor.lift_height);
+        let worker = PlanWorker::new(planner, &cfg.executor);
         let handoff = Arc::new(worker.new_handoff());
         let executor = Executor::new(cfg.executor, cfg.servo.period_s, handoff.clone());
         let filter = SafetyFilter::new(cfg.limits, cfg.servo.period_s);

@@ -5,7 +5,7 @@
 
 use crate::check::in_range;
 use crate::error::FieldError;
-use crate::workcell::{BowlRegion, WorkcellConfig};
+use crate::workcell::{BowlRegion, TransferPose, WorkcellConfig};
 use serde::Deserialize;
 use std::time::Duration;
 
@@ -50,8 +50,8 @@ pub struct ExecutorParams {
     pub observation_q: [f64; 6],
     /// Where a command's bowl pose may be (the workcell's bowl region).
     pub bowl_region: BowlRegion,
-    /// Bite-transfer pose, rad (the workcell's `transfer.q`).
-    pub transfer_q: [f64; 6],
+    /// Bite-transfer pose (the workcell's `[transfer]`).
+    pub transfer: TransferPose,
     /// Lift height, m.
     pub lift_height: f64,
     /// Hold at the transfer pose.
@@ -78,7 +78,7 @@ impl ExecutorRaw {
         Ok(ExecutorParams {
             observation_q: workcell.observation_q,
             bowl_region: workcell.bowl_region,
-            transfer_q: workcell.transfer_q,
+            transfer: workcell.transfer,
             lift_height: in_range("executor.lift_height", self.lift_height, 0.0, 0.3)?,
             transfer_hold: secs("executor.transfer_hold_s", self.transfer_hold_s, 0.0, 60.0)?,
             move_velocity: in_range("executor.move_velocity", self.move_velocity, 0.01, 3.0)?,

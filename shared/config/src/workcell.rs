@@ -157,21 +157,39 @@ impl Default for ObservationRaw {
     }
 }
 
-/// The default bite-transfer pose: the spoon held up beside the bowl, towards the person.
-pub const TRANSFER_Q: [f64; 6] = [0.6, -1.4, 1.3, -1.5, -FRAC_PI_2, 0.0];
-
-/// `[transfer]` as written.
+/// `[transfer]` as written: the bite-transfer pose as the spoon tip's pose.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TransferRaw {
-    /// The bite-transfer pose (where the person takes the bite), rad.
-    pub q: [f64; 6],
+    /// Spoon tip position in the base frame, m.
+    pub tip: [f64; 3],
+    /// Direction the spoon points, about the base z axis, rad.
+    pub yaw: f64,
+    /// Spoon pitch in the planner's convention (0: pointing straight down; pi/2: level with
+    /// the dish up), rad.
+    pub pitch: f64,
 }
 
 impl Default for TransferRaw {
     fn default() -> Self {
-        TransferRaw { q: TRANSFER_Q }
+        TransferRaw {
+            tip: [-0.40, -0.42, 0.40],
+            yaw: -FRAC_PI_2,
+            pitch: 1.45,
+        }
     }
+}
+
+/// The checked bite-transfer pose: where the controller holds the spoon for the person (the
+/// joints are solved per scoop, nearest the lift) and where the simulator counts a bite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransferPose {
+    /// Tip position, base frame, m.
+    pub tip: [f64; 3],
+    /// Spoon heading, rad.
+    pub yaw: f64,
+    /// Spoon pitch, rad (the dish stays up for 0.9..=1.65).
+    pub pitch: f64,
 }
 
 /// The checked bowl.
@@ -262,9 +280,9 @@ pub struct WorkcellConfig {
     pub camera: CameraGeometry,
     /// The observation pose, rad.
     pub observation_q: [f64; 6],
-    /// The bite-transfer pose, rad: the controller holds the spoon there, the simulator
-    /// counts what the spoon holds there as a bite.
-    pub transfer_q: [f64; 6],
+    /// The bite-transfer pose: the controller holds the spoon there, the simulator counts
+    /// what the spoon holds there as a bite.
+    pub transfer: TransferPose,
 }
 
 impl Default for WorkcellConfig {
@@ -299,6 +317,19 @@ fn bowl(b: &BowlRaw) -> Result<BowlConfig, FieldError> {
         depth,
         wall,
         pose: b.pose,
+    })
+}
+
+fn transfer(t: &TransferRaw) -> Result<TransferPose, FieldError> {
+    for (i, v) in t.tip.iter().enumerate() {
+        in_range(&format!("transfer.tip[{i}]"), *v, -1.0, 1.0)?;
+    }
+    in_range("transfer.tip[2]", t.tip[2], 0.0, 1.0)?;
+    Ok(TransferPose {
+        tip: t.tip,
+        yaw: in_range("transfer.yaw", t.yaw, -2.0 * PI, 2.0 * PI)?,
+        // Outside this range the dish tips and the bite falls out.
+        pitch: in_range("transfer.pitch", t.pitch, 0.9, 1.65)?,
     })
 }
 
@@ -369,7 +400,7 @@ impl Validate for WorkcellFile {
             },
             camera: self.camera.validate()?,
             observation_q: joints("observation.q", self.observation.q, TAU)?,
-            transfer_q: joints("transfer.q", self.transfer.q, TAU)?,
+            transfer: transfer(&self.transfer)?,
         })
     }
 }

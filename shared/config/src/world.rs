@@ -294,8 +294,8 @@ pub struct WorldConfig {
     pub cleared_fraction: f64,
     /// Lift height above the rim, m.
     pub lift_height: f64,
-    /// The bite-transfer pose (the workcell's), rad.
-    pub transfer_q: [f64; 6],
+    /// The spoon tip's position at the bite-transfer pose (the workcell's), base frame, m.
+    pub transfer_tip: [f64; 3],
     /// How close the tip comes to its transfer position for a bite, m.
     pub transfer_radius: f64,
     /// The outcome thresholds.
@@ -435,7 +435,7 @@ impl WorldFile {
                 1.0,
             )?,
             lift_height: in_range("measure.lift_height", self.measure.lift_height, 0.0, 0.5)?,
-            transfer_q: workcell.transfer_q,
+            transfer_tip: workcell.transfer.tip,
             transfer_radius: in_range(
                 "measure.transfer_radius",
                 self.measure.transfer_radius,

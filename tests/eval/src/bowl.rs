@@ -248,7 +248,25 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
             break;
         }
         if tick % TALLY_EVERY == 0 {
-            if rig.world.tally().bowl_empty {
+            let t = rig.world.tally();
+            if tracing::enabled!(tracing::Level::TRACE) {
+                let tip = rig.world.bowl().to_bowl(&nalgebra::Point3::from(
+                    rig.world.spoon().pose.translation.vector,
+                ));
+                let rot = rig.world.spoon().pose.rotation;
+                let up = (rot * nalgebra::Vector3::x()).z;
+                let axis = (rot * nalgebra::Vector3::z()).z;
+                tracing::trace!(
+                    t = rig.time_s(),
+                    state = ?rig.state(),
+                    dish_up = up,
+                    axis_z = axis,
+                    in_spoon = t.in_spoon / t.initial,
+                    tip = ?[tip.x, tip.y, tip.z],
+                    "tick"
+                );
+            }
+            if t.bowl_empty {
                 cleared_at = Some(rig.time_s());
                 ended = "the bowl is empty";
                 break;

@@ -62,7 +62,7 @@ impl Rig {
         world: &WorldConfig,
     ) -> Result<Rig, RigError> {
         let planner = Planner::new(library, planner_config(&cfg.workcell))?;
-        let worker = PlanWorker::new(planner, cfg.executor.lift_height);
+        let worker = PlanWorker::new(planner, &cfg.executor);
         let handoff = Arc::new(worker.new_handoff());
         let executor = Executor::new(cfg.executor, cfg.servo.period_s, handoff.clone());
         let filter = SafetyFilter::new(cfg.limits, cfg.servo.period_s);

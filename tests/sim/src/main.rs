@@ -179,7 +179,10 @@ fn main() -> anyhow::Result<()> {
                 let (wcfg, setup_name) = match &setup {
                     Some(name) => {
                         let meal = lava_sim::meal::parse(name).with_context(|| {
-                            format!("--setup: unknown set-up '{name}' (one of {})", setup_names())
+                            format!(
+                                "--setup: unknown set-up '{name}' (one of {})",
+                                setup_names()
+                            )
                         })?;
                         (meal.world(&base, seed), name.clone())
                     }

@@ -8,8 +8,8 @@
 //! others are not affected.
 
 use crate::dashboard;
-use crate::scene::{commands, BowlWorld};
 use crate::program;
+use crate::scene::{commands, BowlWorld};
 use crate::session::{ConnId, Session, SessionError};
 use crate::shared_robot::SharedRobot;
 use crate::ticker::{self, TickSignal};

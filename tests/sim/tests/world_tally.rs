@@ -20,7 +20,10 @@ fn scooped_chunk() -> BowlWorld {
     let size = w.config().food.chunk_size;
     TipScript::wall_guided(0.03, size, depth, 0.0, 1.0).play(&mut w, 0.1);
     let t = w.tally();
-    assert!(t.in_spoon > 0.99 * t.initial, "the scoop must lift the chunk: {t:?}");
+    assert!(
+        t.in_spoon > 0.99 * t.initial,
+        "the scoop must lift the chunk: {t:?}"
+    );
     w
 }
 
@@ -63,7 +66,10 @@ fn a_bite_is_counted_once_and_leaves_the_world() {
     assert_eq!(t.bites[0].chunks, 1, "{t:?}");
     assert_eq!(t.chunks_eaten, 1, "{t:?}");
     assert!((t.eaten - t.initial).abs() < 1e-12, "{t:?}");
-    assert_eq!(t.in_spoon, 0.0, "eaten food is no longer in the spoon: {t:?}");
+    assert_eq!(
+        t.in_spoon, 0.0,
+        "eaten food is no longer in the spoon: {t:?}"
+    );
     assert!(t.bowl_empty, "{t:?}");
     assert_eq!(t.outcome(&thresholds()), Outcome::Success, "{t:?}");
     // Holding at the transfer pose, leaving and coming back: still one bite.
@@ -102,7 +108,10 @@ fn food_tipped_out_of_the_bowl_is_spillage_and_never_clears_it() {
     tip_out.play(&mut w, 1.5);
     let t = w.tally();
     assert_conserved(&t);
-    assert!(t.spilled > 0.99 * t.initial, "the chunk must land on the table: {t:?}");
+    assert!(
+        t.spilled > 0.99 * t.initial,
+        "the chunk must land on the table: {t:?}"
+    );
     assert!(t.bowl_empty, "{t:?}");
     assert_eq!(t.eaten, 0.0);
     assert_eq!(t.outcome(&thresholds()), Outcome::Failure, "{t:?}");
@@ -123,13 +132,29 @@ fn outcomes_follow_the_thresholds() {
     let th = thresholds();
     assert_eq!(t.outcome(&th), Outcome::Success);
     t.chunks_broken = th.max_broken + 1;
-    assert_eq!(t.outcome(&th), Outcome::Partial, "broken chunks make it partial");
+    assert_eq!(
+        t.outcome(&th),
+        Outcome::Partial,
+        "broken chunks make it partial"
+    );
     t.chunks_broken = 0;
     t.spilled = (th.spill_tolerance + 0.01) * t.initial;
-    assert_eq!(t.outcome(&th), Outcome::Partial, "some spillage makes it partial");
+    assert_eq!(
+        t.outcome(&th),
+        Outcome::Partial,
+        "some spillage makes it partial"
+    );
     t.spilled = (th.partial_spill_max + 0.01) * t.initial;
-    assert_eq!(t.outcome(&th), Outcome::Failure, "much spillage is a failure");
+    assert_eq!(
+        t.outcome(&th),
+        Outcome::Failure,
+        "much spillage is a failure"
+    );
     t.spilled = 0.0;
     t.bowl_empty = false;
-    assert_eq!(t.outcome(&th), Outcome::Failure, "a bowl not emptied is a failure");
+    assert_eq!(
+        t.outcome(&th),
+        Outcome::Failure,
+        "a bowl not emptied is a failure"
+    );
 }

@@ -52,5 +52,8 @@ fn a_gentle_wall_guided_scoop_does_not_break_tofu_and_lifts_it() {
     println!("{t:?} peak {:.2} N", w.chunks()[0].peak_force);
     assert_eq!(t.chunks_broken, 0, "{t:?}");
     assert_eq!(t.attempts, 1, "{t:?}");
-    assert!(t.in_spoon > 0.99 * t.initial, "the chunk was not lifted: {t:?}");
+    assert!(
+        t.in_spoon > 0.99 * t.initial,
+        "the chunk was not lifted: {t:?}"
+    );
 }

@@ -45,7 +45,7 @@ fn three_processes_clear_a_small_bowl() {
     assert_eq!(start["chunks"], 3);
     let mut watch = Watch::new(&prefix);
     let mut controller = ControllerProcess::start(host, &prefix, "");
-    let mut vision = VisionProcess::start(
+    let vision = VisionProcess::start(
         &dir,
         &[
             "--camera-service",
@@ -60,9 +60,11 @@ fn three_processes_clear_a_small_bowl() {
     loop {
         watch.poll();
         let t = tally(&sim);
-        let done = vision.decisions().iter().any(|d| d["primitive"] == "bowl_done");
-        if (t["bowl_empty"] == true && t["in_spoon"] == 0.0) || done || Instant::now() > deadline
-        {
+        let done = vision
+            .decisions()
+            .iter()
+            .any(|d| d["primitive"] == "bowl_done");
+        if (t["bowl_empty"] == true && t["in_spoon"] == 0.0) || done || Instant::now() > deadline {
             break;
         }
         std::thread::sleep(Duration::from_millis(200));
@@ -72,7 +74,8 @@ fn three_processes_clear_a_small_bowl() {
     let t = tally(&sim);
     let decisions = vision.decisions();
     assert_eq!(
-        t["outcome"], "success",
+        t["outcome"],
+        "success",
         "tally {t}\n{} decisions: {decisions:#?}\nvision log:\n{}",
         decisions.len(),
         vision.log_text()
@@ -80,6 +83,9 @@ fn three_processes_clear_a_small_bowl() {
     assert!(t["bites"].as_array().unwrap().len() >= 2, "{t}");
     assert_eq!(sim.stat("violations"), 0);
     assert_eq!(sim.stat("protective_stops"), 0);
-    assert!(controller.interrupt(Duration::from_secs(10)), "controller did not stop cleanly");
+    assert!(
+        controller.interrupt(Duration::from_secs(10)),
+        "controller did not stop cleanly"
+    );
     let _ = watch.last;
 }

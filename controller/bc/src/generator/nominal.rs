@@ -2,8 +2,13 @@
 //!
 //! Owns [`nominal_waypoints`]. Invariants: strokes head along the bowl +x
 //! axis (yaw 0): the wall-guided scoop pushes toward the wall at `+x` and
-//! climbs it; the direct scoop dips to `food_depth − 1.5 cm` and sweeps
-//! through the food. Every waypoint lies inside the default
+//! climbs it; the direct scoop dips to `food_depth − 2 cm` and sweeps
+//! through the food. The dish's open side faces the stroke and up
+//! (`spoon_orientation`: normal `(cos pitch, 0, sin pitch)`; pitch pi/2 is
+//! level), so the dish works nearly level, both strokes end with the tip
+//! raised a little above level (1.65 to 1.7 rad) and lift at that pitch: what
+//! is in the dish stays there. These are the keyframes of the bowl world's own
+//! scripted scoops (`lava_sim::scene::TipScript`), which lift food there. Every waypoint lies inside the default
 //! [`crate::BowlGeometry`] (or above it) and is reachable by the UR5e with the
 //! default bowl pose and spoon.
 
@@ -23,35 +28,38 @@ fn wp(x: f64, y: f64, z: f64, pitch: f64, duration: f64) -> Waypoint {
 /// Waypoints of the family's nominal demonstration for a food depth (m).
 pub fn nominal_waypoints(family: TrajectoryFamily, food_depth: f64) -> Vec<Waypoint> {
     match family {
+        // Slide the dish, nearly level, along the floor under the target and on to the wall
+        // (the wall stops the chunk while the dish slides under it), tip it up against the
+        // wall, lift.
         TrajectoryFamily::WallGuidedScoop => vec![
-            wp(-0.010, 0.0, 0.140, 0.30, 0.0),
-            // approach above the target, spoon leaning forward
-            wp(-0.005, 0.0, 0.050, 0.50, 0.9),
+            wp(-0.030, 0.0, 0.140, 1.00, 0.0),
+            // approach above and behind the target, the dish nearly level
+            wp(-0.030, 0.0, 0.040, 1.20, 0.9),
             // descend behind the target to the floor
-            wp(0.000, 0.0, 0.012, 0.60, 0.6),
-            // push the target against the wall
-            wp(0.042, 0.0, 0.010, 0.70, 0.9),
-            // scoop up along the wall, turning the spoon face up
-            wp(0.056, 0.0, 0.042, -0.30, 0.8),
-            // lift out of the bowl
-            wp(0.030, 0.0, 0.150, -0.40, 0.9),
+            wp(-0.025, 0.0, 0.006, 1.27, 0.6),
+            // slide under the target towards the wall
+            wp(0.053, 0.0, 0.006, 1.37, 1.0),
+            // tip the dish up against the wall
+            wp(0.055, 0.0, 0.020, 1.70, 0.6),
+            // lift out of the bowl, dish up
+            wp(0.030, 0.0, 0.150, 1.70, 0.9),
         ],
+        // Dip tilted into the food, sweep through it levelling the dish, tip it up, lift.
         TrajectoryFamily::DirectScoop => {
             let h = food_depth;
-            let dip = (h - 0.015).max(0.008);
-            let sweep = (h - 0.020).max(0.007);
+            let dip = (h - 0.020).max(0.006);
             vec![
-                wp(-0.040, 0.0, 0.150, 0.30, 0.0),
+                wp(-0.040, 0.0, 0.150, 0.90, 0.0),
                 // approach above the food surface
-                wp(-0.035, 0.0, h + 0.020, 0.60, 0.9),
+                wp(-0.035, 0.0, h + 0.030, 0.97, 0.9),
                 // dip into the food
-                wp(-0.025, 0.0, dip, 0.80, 0.5),
-                // sweep through the food
-                wp(0.020, 0.0, sweep, 0.30, 0.9),
-                // turn the spoon up at the end of the sweep
-                wp(0.035, 0.0, h + 0.005, -0.50, 0.6),
-                // lift
-                wp(0.020, 0.0, 0.160, -0.50, 0.9),
+                wp(-0.030, 0.0, dip, 0.97, 0.5),
+                // sweep through the food, levelling the dish
+                wp(0.015, 0.0, dip, 1.57, 0.9),
+                // tip the dish up at the end of the sweep
+                wp(0.020, 0.0, dip + 0.012, 1.65, 0.3),
+                // lift, dish up
+                wp(0.020, 0.0, 0.160, 1.65, 0.9),
             ]
         }
     }

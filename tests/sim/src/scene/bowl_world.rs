@@ -83,7 +83,7 @@ impl BowlWorld {
         let spoon = Spoon::insert(&mut physics, &cfg.spoon, park);
         let initial = spawned.bodies.iter().map(|b| b.mass).sum();
         let tool = Ur5e::with_tool_length(cfg.spoon.length);
-        let transfer_tip = Point3::from(tool.tool_pose(&cfg.transfer_q).translation.vector);
+        let transfer_tip = Point3::from(cfg.transfer_tip);
         Ok(BowlWorld {
             tool,
             transfer_tip,

@@ -101,7 +101,10 @@ fn load(
 
 fn rotate(args: &[&str], world: &mut BowlWorld) -> String {
     let deg = match args {
-        [deg] => deg.parse::<f64>().ok().filter(|d| d.is_finite() && d.abs() <= 360.0),
+        [deg] => deg
+            .parse::<f64>()
+            .ok()
+            .filter(|d| d.is_finite() && d.abs() <= 360.0),
         _ => None,
     };
     match deg {

@@ -17,8 +17,8 @@ use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBo
 const PLATE: f64 = 0.003;
 
 /// How far outside the dish (below its floor, beyond its edges and tip) a food centre still
-/// rides with the spoon, m: about one tofu cell.
-pub const STUCK_MARGIN: f64 = 0.012;
+/// rides with the spoon, m (contact slop and a grain wedged at the rim).
+pub const STUCK_MARGIN: f64 = 0.004;
 
 /// The spoon in the physics world.
 #[derive(Debug, Clone)]

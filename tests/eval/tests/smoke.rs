@@ -1,0 +1,74 @@
+//! The harness as users run it: `lava-eval run` on two set-ups (one bowl each, both policies'
+//! worlds paired), twice on the same seed. The per-bowl CSV must be identical between the two
+//! runs (only `timing.csv` holds wall-clock figures), and the report, summary and plots must be
+//! written. This is the smoke of the harness that `scripts/test` runs.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lava-eval-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// A short budget: a smoke, not a score.
+fn short_budget(dir: &Path) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join("eval.toml");
+    std::fs::write(&path, "[budget]\nmax_time_s = 90.0\nmax_attempts = 6\n").unwrap();
+    path
+}
+
+fn run(out: &Path, budget: &Path) {
+    let status = Command::new(env!("CARGO_BIN_EXE_lava-eval"))
+        .args([
+            "run",
+            "--policies",
+            "lava,fts",
+            "--configs",
+            "tofu-4,cereal-2cm",
+            "--bowls",
+            "1",
+            "--seed",
+            "4242",
+            "--jobs",
+            "2",
+            "--quiet",
+            "--eval",
+        ])
+        .arg(budget)
+        .arg("--out")
+        .arg(out)
+        .status()
+        .expect("run lava-eval");
+    assert!(status.success(), "lava-eval run failed: {status}");
+}
+
+#[test]
+fn two_runs_on_one_seed_give_identical_rows() {
+    let base = out_dir("smoke");
+    let budget = short_budget(&base);
+    let (a, b) = (base.join("a"), base.join("b"));
+    run(&a, &budget);
+    run(&b, &budget);
+    let rows_a = std::fs::read_to_string(a.join("bowls.csv")).unwrap();
+    let rows_b = std::fs::read_to_string(b.join("bowls.csv")).unwrap();
+    assert_eq!(rows_a.lines().count(), 1 + 4, "{rows_a}");
+    assert_eq!(rows_a, rows_b, "the same seed gave different rows");
+    for f in ["summary.csv", "timing.csv", "report.md"] {
+        assert!(a.join(f).is_file(), "{f} missing");
+    }
+    let pngs = std::fs::read_dir(&a)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .map(|e| e.path().extension().is_some_and(|x| x == "png"))
+                .unwrap_or(false)
+        })
+        .count();
+    assert!(pngs >= 1, "no plots");
+    let _ = std::fs::remove_dir_all(&base);
+}
