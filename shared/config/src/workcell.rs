@@ -173,9 +173,11 @@ pub struct TransferRaw {
 impl Default for TransferRaw {
     fn default() -> Self {
         TransferRaw {
-            tip: [-0.40, -0.42, 0.40],
-            yaw: -FRAC_PI_2,
-            pitch: 1.45,
+            // Chosen so that the joint move from a lift at any scoop heading keeps the dish
+            // within 10 degrees of level (scanned over headings and reaches).
+            tip: [-0.30, -0.35, 0.40],
+            yaw: 3.0,
+            pitch: FRAC_PI_2,
         }
     }
 }

@@ -266,7 +266,9 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                     "tick"
                 );
             }
-            if t.bowl_empty {
+            // Looked at with the arm back at the observation pose (nothing carried, nothing
+            // passing over the rim).
+            if t.bowl_empty && waiting {
                 cleared_at = Some(rig.time_s());
                 ended = "the bowl is empty";
                 break;

@@ -25,3 +25,4 @@ pub mod results;
 pub mod rig;
 pub mod setup;
 pub mod truth;
+pub mod watch;

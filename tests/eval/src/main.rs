@@ -51,6 +51,24 @@ enum Command {
         #[arg(long)]
         dump: Option<PathBuf>,
     },
+    /// Watch a meal run by the real processes: one line per bite, then report.md and plots.
+    Watch {
+        /// The simulator's address (its dashboard).
+        #[arg(long, default_value = "127.0.0.1")]
+        host: std::net::Ipv4Addr,
+        /// `lava-vision run`'s stdout (JSON lines).
+        #[arg(long)]
+        decisions: PathBuf,
+        /// `lava-vision run --overlays` folder, embedded in the report.
+        #[arg(long)]
+        overlays: Option<PathBuf>,
+        /// Where report.md and the plots go.
+        #[arg(long)]
+        out: PathBuf,
+        /// Give up after this many seconds.
+        #[arg(long, default_value_t = 540)]
+        timeout_s: u64,
+    },
     /// Join the results of several shards.
     Merge {
         /// The shards' output folders.
@@ -125,6 +143,36 @@ fn main() -> anyhow::Result<()> {
             json,
             dump,
         } => decisions(frames, seed, json, dump),
+        Command::Watch {
+            host,
+            decisions,
+            overlays,
+            out,
+            timeout_s,
+        } => {
+            let w = lava_eval::watch::Watch {
+                host,
+                decisions,
+                overlays,
+                out: out.clone(),
+                timeout: std::time::Duration::from_secs(timeout_s),
+            };
+            let t = lava_eval::watch::watch(&w)?;
+            println!(
+                "tally: {} after {:.0} s, {} bites, eaten {:.0} %, spilled {:.1} %; report in {}",
+                t["outcome"].as_str().unwrap_or("?"),
+                t["time"].as_f64().unwrap_or(0.0),
+                t["bites"].as_array().map_or(0, Vec::len),
+                t["eaten"].as_f64().unwrap_or(0.0)
+                    / t["initial"].as_f64().unwrap_or(1.0).max(1e-12)
+                    * 100.0,
+                t["spilled"].as_f64().unwrap_or(0.0)
+                    / t["initial"].as_f64().unwrap_or(1.0).max(1e-12)
+                    * 100.0,
+                out.join("report.md").display()
+            );
+            Ok(())
+        }
         Command::Merge { dirs, out } => {
             let rows = lava_eval::results::merge(&dirs)?;
             let info = RunInfo {

@@ -64,7 +64,10 @@ fn three_processes_clear_a_small_bowl() {
             .decisions()
             .iter()
             .any(|d| d["primitive"] == "bowl_done");
-        if (t["bowl_empty"] == true && t["in_spoon"] == 0.0) || done || Instant::now() > deadline {
+        // The spoon back up at the observation pose: nothing is carried over the rim.
+        let high = t["tip"][2].as_f64().is_some_and(|z| z > 0.15);
+        let empty = t["bowl_empty"] == true && t["in_spoon"] == 0.0 && high;
+        if empty || done || Instant::now() > deadline {
             break;
         }
         std::thread::sleep(Duration::from_millis(200));

@@ -92,7 +92,11 @@ impl BowlBody {
     pub fn contains(&self, p: &Point3<f64>) -> bool {
         let b = self.pose.inverse_transform_point(p);
         let r = (b.x * b.x + b.y * b.y).sqrt();
-        b.z >= -0.005 && b.z <= self.cfg.depth + 0.05 && r <= self.cfg.radius_at(b.z) + 0.003
+        let inner = r <= self.cfg.radius_at(b.z) + 0.003;
+        // Food resting on the rim is still the bowl's, not the table's.
+        let on_rim =
+            b.z >= self.cfg.depth - 0.01 && r <= self.cfg.rim_radius + self.cfg.wall + 0.003;
+        b.z >= -0.005 && b.z <= self.cfg.depth + 0.05 && (inner || on_rim)
     }
 
     /// A base-frame point in the bowl frame.

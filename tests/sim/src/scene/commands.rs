@@ -22,6 +22,8 @@ pub struct TallyReply<'a> {
     pub seed: u64,
     /// The outcome now.
     pub outcome: Outcome,
+    /// The spoon tip in the bowl frame now, m (for plots of the spoon's path).
+    pub tip: [f64; 3],
     /// The measurements.
     #[serde(flatten)]
     pub tally: &'a Tally,
@@ -55,10 +57,14 @@ pub fn answer(
 
 fn tally_line(world: &BowlWorld, setup: &str) -> String {
     let tally = world.tally();
+    let tip = world.bowl().to_bowl(&nalgebra::Point3::from(
+        world.spoon().pose.translation.vector,
+    ));
     let reply = TallyReply {
         setup,
         seed: world.config().food.seed,
         outcome: tally.outcome(&world.config().success),
+        tip: [tip.x, tip.y, tip.z],
         tally: &tally,
     };
     serde_json::to_string(&reply).unwrap_or_else(|e| format!("error: tally: {e}"))
