@@ -143,11 +143,15 @@ fn every_readme_command_runs_as_documented() {
             "scripts/demo" => {
                 let out = command(&dir, &w)
                     .env("LAVA_DEMO_HOST", DEMO_HOST)
-                    .env("LAVA_DEMO_SECONDS", "1")
+                    .env("LAVA_DEMO_TIMEOUT", "300")
                     .output()
                     .unwrap();
                 let stdout = check(line, out);
-                assert!(stdout.contains("servo-test"), "{stdout}");
+                assert!(stdout.contains("bite  1 at"), "{stdout}");
+                assert!(stdout.contains("tally:"), "{stdout}");
+                let report = std::fs::read_to_string(dir.join("out/demo/report.md")).unwrap();
+                assert!(report.contains("spoon_path.png"), "{report}");
+                assert!(dir.join("out/demo/bites.png").is_file());
             }
             "target/release/lava-sim serve" => {} // running since the start
             "target/release/lava-controller record-demo" => {
