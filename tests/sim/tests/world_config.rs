@@ -40,11 +40,8 @@ fn a_negative_amount_is_refused() {
 
 #[test]
 fn a_depth_deeper_than_the_bowl_is_refused() {
-    refused(
-        "[bowl]\ndepth = 0.05\n[food]\ndepth = 0.055\n",
-        "food.depth",
-        "0.055",
-    );
+    // The bowl is the workcell's (6 cm deep by default).
+    refused("[food]\ndepth = 0.065\n", "food.depth", "0.065");
 }
 
 #[test]

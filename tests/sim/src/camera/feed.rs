@@ -201,7 +201,7 @@ fn run(
             Err(_) => return,
         };
         let frame = snapshot.render(&model, &look);
-        if publish(&publishers.frames, &frame, &model, sequence, capture_ns).is_err() {
+        if publish_frame(&publishers.frames, &frame, &model, sequence, capture_ns).is_err() {
             stats.send_errors.fetch_add(1, Ordering::Relaxed);
         } else {
             stats.frames.fetch_add(1, Ordering::Relaxed);
@@ -226,8 +226,9 @@ fn run(
     }
 }
 
-/// Writes `frame` into a loaned sample and sends it.
-fn publish(
+/// Writes `frame` into a loaned sample and sends it (also used by `lava-vision`'s decision
+/// benchmark to feed real shared-memory frames).
+pub fn publish_frame(
     publisher: &IpcPublisher<CameraFrame>,
     frame: &Frame,
     model: &CameraModel,
