@@ -3,7 +3,8 @@
 //! (the newest sample, borrowed in place), prepare (frame checks), ScoopNet, TargetNet or
 //! DepthNet (each: preprocess, run, decode), the policy (scene and decision) and publish (the
 //! command over iceoryx2). Wide decisions on tofu and fruit bowls, deep ones on cereal and
-//! water, one intra-op thread. Ratios are against the networks' own share of the same run
+//! water (one bowl per set, as in a meal: deep decisions reuse the bowl found by TargetNet and
+//! refresh it every few decisions), one intra-op thread. Ratios are against the networks' own share of the same run
 //! (whole / networks: what the pipeline around them costs). Writes
 //! `$LAVA_BENCH_DIR/decision.json`.
 
@@ -103,6 +104,9 @@ fn main() {
         let mut t: Vec<Vec<f64>> = vec![Vec::new(); STAGES.len()];
         let mut nets_ms = Vec::new();
         let mut seq = 0u64;
+        // One bowl per set, as in a meal: deep decisions reuse the bowl TargetNet found and
+        // refresh it every `bowl_refresh_deep` decisions (those show in p95).
+        pipe.new_bowl();
         for round in 0..=ROUNDS {
             for (frame, model) in set {
                 seq += 1;
@@ -111,7 +115,6 @@ fn main() {
                 let got = source.poll().unwrap().expect("a frame");
                 let receive = t0.elapsed().as_secs_f64() * 1e3;
                 let view = got.view(got.intrinsics().unwrap(), got.camera_pose().unwrap());
-                pipe.new_bowl();
                 let o = pipe.decide(&view).unwrap();
                 let t1 = Instant::now();
                 let mut cmd = o.command(seq, view.capture_ns);

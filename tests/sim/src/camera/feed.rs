@@ -226,6 +226,23 @@ fn run(
     }
 }
 
+/// Why a frame could not be published.
+#[derive(Debug, thiserror::Error)]
+pub enum FramePublishError {
+    /// The image is not 640x480 RGB.
+    #[error("frame has {len} bytes, expected {FRAME_BYTES}")]
+    WrongSize {
+        /// Its length.
+        len: usize,
+    },
+    /// No shared-memory sample could be loaned.
+    #[error("loan: {0}")]
+    Loan(String),
+    /// The sample could not be sent.
+    #[error("send: {0}")]
+    Send(String),
+}
+
 /// Writes `frame` into a loaned sample and sends it (also used by `lava-vision`'s decision
 /// benchmark to feed real shared-memory frames).
 pub fn publish_frame(
@@ -234,11 +251,15 @@ pub fn publish_frame(
     model: &CameraModel,
     sequence: u64,
     capture_ns: u64,
-) -> Result<(), ()> {
+) -> Result<(), FramePublishError> {
     if frame.rgb.len() != FRAME_BYTES {
-        return Err(());
+        return Err(FramePublishError::WrongSize {
+            len: frame.rgb.len(),
+        });
     }
-    let mut sample = publisher.loan_uninit().map_err(|_| ())?;
+    let mut sample = publisher
+        .loan_uninit()
+        .map_err(|e| FramePublishError::Loan(format!("{e:?}")))?;
     let payload = sample.payload_mut().as_mut_ptr();
     let pose = frame.truth.camera_pose.to_homogeneous();
     let mut camera_pose = [0.0; 16];
@@ -268,5 +289,8 @@ pub fn publish_frame(
         std::ptr::addr_of_mut!((*payload).header.publish_ns).write(lava_msg::clock::now_ns());
         sample.assume_init()
     };
-    sample.send().map(|_| ()).map_err(|_| ())
+    sample
+        .send()
+        .map(|_| ())
+        .map_err(|e| FramePublishError::Send(format!("{e:?}")))
 }
