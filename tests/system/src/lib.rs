@@ -82,6 +82,11 @@ impl SimProcess {
         SimProcess { child, host }
     }
 
+    /// Its process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
     /// Kills the process now (a crashed controller, a pulled cable).
     pub fn kill(&mut self) {
         let _ = self.child.kill();
