@@ -16,6 +16,7 @@ pub mod controller;
 pub mod error;
 pub mod eval;
 pub mod executor;
+pub mod fuzz;
 pub mod limits;
 pub mod load;
 pub mod rt;

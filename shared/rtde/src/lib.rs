@@ -34,6 +34,7 @@ pub mod client_session;
 mod cursor;
 pub mod error;
 pub mod field;
+pub mod fuzz;
 pub mod header;
 mod package;
 pub mod recipe;
