@@ -280,19 +280,6 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
         }
     }
     ctx.pipeline = pipeline;
-    if std::env::var_os("LAVA_EVAL_DEBUG").is_some() {
-        let w = &rig.world;
-        let pose = w.spoon().pose;
-        for (ci, c) in w.chunks().iter().enumerate() {
-            for &b in &c.bodies {
-                let body = &w.food()[b];
-                let p = w.food_centre(body);
-                let t = pose.inverse_transform_point(&p);
-                let bp = w.bowl().to_bowl(&p);
-                eprintln!("chunk {ci} eaten {} region {:?} tip ({:.3},{:.3},{:.3}) bowl ({:.3},{:.3},{:.3})", c.eaten, w.region(body), t.x, t.y, t.z, bp.x, bp.y, bp.z);
-            }
-        }
-    }
     let tally = rig.world.tally();
     let row = crate::outcome::row(
         task,
