@@ -144,12 +144,22 @@ impl Spawner<'_> {
             RigidBodyBuilder::dynamic()
                 .pose(to_pose(&pose))
                 .linear_damping(m.damping)
-                .angular_damping(m.damping.max(0.05)),
+                .angular_damping(m.damping.max(0.05))
+                // A frictionless sphere's spin touches nothing; left free it never stops, and a
+                // spinning droplet never sleeps (see `rest`).
+                .locked_axes(if m.friction == 0.0 {
+                    rapier3d::prelude::LockedAxes::ROTATION_LOCKED
+                } else {
+                    rapier3d::prelude::LockedAxes::empty()
+                }),
             collider
                 .density(m.density)
                 .friction(m.friction)
                 .restitution(0.0),
         );
+        if let Some(rb) = self.world.bodies.get_mut(handle) {
+            *rb.activation_mut() = crate::scene::tolerances::food_activation();
+        }
         let mass = self.world.colliders[coll].mass() as f64;
         self.out.bodies.push(FoodBody {
             handle,

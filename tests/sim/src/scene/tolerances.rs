@@ -12,8 +12,16 @@
 //! 0.5 mm of penetration is allowed, penetrations are pushed out at up to 3 m/s (rapier's
 //! default: slower correction let the spoon sink into chunks), contacts are reused within
 //! 2 mm and no body moves faster than 400 m/s.
+//!
+//! Settled food sleeps (the harness's main saving on filled bowls): a food body whose points
+//! move slower than [`SETTLED_SPEED`] for [`SETTLE_TIME`] may sleep, and rapier puts an island
+//! to sleep when all of its bodies may; a body the spoon or a moving neighbour touches wakes
+//! with its island. rapier's default (0.5 mm/s for 0.5 s) never let a bed of a few hundred
+//! spheres sleep between scoops: the solver's position corrections keep it trembling at a
+//! few mm/s, and every step of a meal paid for every contact of the bed (430 spheres: ~2.4 ms
+//! a step, slower than real time; asleep: 0.04 ms).
 
-use rapier3d::prelude::IntegrationParameters;
+use rapier3d::prelude::{IntegrationParameters, RigidBodyActivation};
 
 /// rapier's length unit for the bowl world, m.
 pub const LENGTH_UNIT: f32 = 0.01;
@@ -27,6 +35,19 @@ pub const MAX_CORRECTIVE_VELOCITY: f32 = 3.0;
 pub const CONTACT_RECYCLE_DISTANCE: f32 = 0.002;
 /// Speed cap of any body, m/s.
 pub const MAX_LINEAR_VELOCITY: f32 = 400.0;
+
+/// Food slower than this may sleep, m/s.
+pub const SETTLED_SPEED: f32 = 0.01;
+/// ... once it stayed that slow this long, s.
+pub const SETTLE_TIME: f32 = 0.2;
+
+/// The sleep thresholds of a food body (see the module docs).
+pub fn food_activation() -> RigidBodyActivation {
+    let mut a = RigidBodyActivation::active();
+    a.normalized_linear_threshold = SETTLED_SPEED / LENGTH_UNIT;
+    a.time_until_sleep = SETTLE_TIME;
+    a
+}
 
 /// Integration parameters for a step of `dt` seconds with `iterations` solver iterations.
 pub fn integration_parameters(dt: f64, iterations: usize) -> IntegrationParameters {
@@ -55,5 +76,12 @@ mod tests {
         assert!((p.allowed_linear_error() - ALLOWED_LINEAR_ERROR).abs() < 1e-7);
         assert!((p.max_corrective_velocity() - MAX_CORRECTIVE_VELOCITY).abs() < 1e-5);
         assert_eq!(p.num_solver_iterations, 4);
+    }
+
+    #[test]
+    fn food_sleeps_below_one_centimetre_per_second() {
+        let a = food_activation();
+        assert!((a.normalized_linear_threshold * LENGTH_UNIT - 0.01).abs() < 1e-6);
+        assert!(!a.sleeping);
     }
 }
