@@ -182,11 +182,13 @@ fn a_jump_between_samples_is_a_discontinuity() {
     let err = planner(cfg)
         .plan(&Primitive::DirectScoop { depth: 0.04 }, &HOME_JOINTS)
         .unwrap_err();
+    // The first samples of a minimum-jerk start move very little: the jump shows within the
+    // first few.
     assert!(
         matches!(
             err,
             PlanError::Sample {
-                index: 1,
+                index: 1..=3,
                 fault: SampleFault::Discontinuity { .. }
             }
         ),

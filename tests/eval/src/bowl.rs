@@ -262,6 +262,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                     dish_up = up,
                     axis_z = axis,
                     in_spoon = t.in_spoon / t.initial,
+                    spilled = t.spill_fraction(),
                     tip = ?[tip.x, tip.y, tip.z],
                     "tick"
                 );

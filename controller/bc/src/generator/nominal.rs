@@ -47,19 +47,19 @@ pub fn nominal_waypoints(family: TrajectoryFamily, food_depth: f64) -> Vec<Waypo
         // Dip tilted into the food, sweep through it levelling the dish, tip it up, lift.
         TrajectoryFamily::DirectScoop => {
             let h = food_depth;
-            let dip = (h - 0.020).max(0.006);
+            let dip = (h - 0.030).max(0.008);
             vec![
-                wp(-0.040, 0.0, 0.150, 0.90, 0.0),
+                wp(-0.050, 0.0, 0.150, 0.90, 0.0),
                 // approach above the food surface
-                wp(-0.035, 0.0, h + 0.030, 0.97, 0.9),
+                wp(-0.048, 0.0, h + 0.030, 0.97, 0.9),
                 // dip into the food
-                wp(-0.030, 0.0, dip, 0.97, 0.5),
+                wp(-0.045, 0.0, dip, 0.97, 0.5),
                 // sweep through the food, levelling the dish
-                wp(0.015, 0.0, dip, 1.57, 0.9),
+                wp(0.040, 0.0, dip, 1.57, 1.5),
                 // tip the dish up at the end of the sweep
-                wp(0.020, 0.0, dip + 0.012, 1.65, 0.3),
+                wp(0.044, 0.0, dip + 0.012, 1.65, 0.4),
                 // lift, dish up
-                wp(0.020, 0.0, 0.160, 1.65, 0.9),
+                wp(0.044, 0.0, 0.160, 1.65, 1.1),
             ]
         }
     }
