@@ -375,3 +375,13 @@ impl Check<'_> {
         })
     }
 }
+
+/// The body of the model-card fuzz target (`tests/fuzz`, which compiles this file on its own):
+/// any bytes either parse into a card that keeps the invariants above or fail with a
+/// [`CardError`] that names the file. A panic is a bug.
+pub fn fuzz(data: &[u8]) {
+    let path = Path::new("fuzz.card.toml");
+    if let Err(e) = ModelCard::parse(path, &String::from_utf8_lossy(data)) {
+        debug_assert!(e.to_string().contains("fuzz.card.toml"), "{e}");
+    }
+}

@@ -78,6 +78,8 @@ pub enum VisionError {
     Refused = 4,
     /// The camera pose could not be known.
     NoPose = 5,
+    /// The camera's image stopped changing (frozen): treated as a lost camera.
+    CameraFrozen = 6,
 }
 
 /// Vision's status.

@@ -100,6 +100,11 @@ pub struct Context {
     pub eval: EvalConfig,
 }
 
+/// Refusals in a row after which the bowl ends: the policy keeps asking for a plan the
+/// controller cannot make (it decides the same on the same bowl), and waiting out the time
+/// budget would change nothing but the harness's wall time.
+const MAX_REFUSALS_IN_A_ROW: u32 = 10;
+
 /// Ticks between two looks at the tally.
 const TALLY_EVERY: u64 = 50;
 
@@ -128,6 +133,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
     let max_ticks = (ctx.eval.max_time_s / ctx.controller.servo.period_s).ceil() as u64;
     let (mut sequence, mut decisions, mut errors, mut refused) = (0u64, 0u32, 0u32, 0u32);
     let mut decided_for = 0u64;
+    let mut refused_in_a_row = 0u32;
     let mut retry_at = 0u64;
     let mut delivery: Option<(u64, PrimitiveCommand, Outstanding)> = None;
     let mut outstanding: Option<Outstanding> = None;
@@ -215,6 +221,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
         if let Some(out) = outstanding {
             if st.last_finished >= out.sequence {
                 outstanding = None;
+                refused_in_a_row = 0;
                 let t = rig.world.tally();
                 tracing::debug!(
                     t = rig.time_s(),
@@ -236,6 +243,11 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
             } else if st.last_refused == out.sequence {
                 outstanding = None;
                 refused += 1;
+                refused_in_a_row += 1;
+                if refused_in_a_row >= MAX_REFUSALS_IN_A_ROW {
+                    ended = "the controller refused the policy's plan 10 times in a row";
+                    break;
+                }
                 retry_at = rig.now_ns() + 500_000_000;
                 decided_for = 0;
             }

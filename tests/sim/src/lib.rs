@@ -20,6 +20,7 @@ pub mod arm;
 pub mod camera;
 pub mod dashboard;
 pub mod dataset;
+pub mod fuzz;
 pub mod meal;
 pub mod memory;
 pub mod outputs;

@@ -129,8 +129,13 @@ impl ControllerProcess {
 
     /// Asks it to stop (SIGINT) and waits up to `timeout`; true if it exited successfully.
     pub fn interrupt(&mut self, timeout: Duration) -> bool {
-        // SAFETY: kill(2) with the id of our own child process and SIGINT.
-        unsafe { libc::kill(self.child.id() as i32, libc::SIGINT) };
+        self.signal_and_wait(libc::SIGINT, timeout)
+    }
+
+    /// Sends `signal` and waits up to `timeout`; true if it exited successfully.
+    pub fn signal_and_wait(&mut self, signal: i32, timeout: Duration) -> bool {
+        // SAFETY: kill(2) with the id of our own child process.
+        unsafe { libc::kill(self.child.id() as i32, signal) };
         let deadline = Instant::now() + timeout;
         while Instant::now() < deadline {
             if let Ok(Some(status)) = self.child.try_wait() {
@@ -139,6 +144,12 @@ impl ControllerProcess {
             std::thread::sleep(Duration::from_millis(20));
         }
         false
+    }
+
+    /// Kills it at once (SIGKILL: a crash, the power cable) and reaps it.
+    pub fn crash(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
     }
 }
 

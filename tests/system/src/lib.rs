@@ -5,6 +5,7 @@
 //! controller's fixed ones; several simulators then run side by side.
 
 pub mod controller;
+pub mod faults;
 pub mod vision;
 
 use std::io::{BufRead, BufReader, Write};

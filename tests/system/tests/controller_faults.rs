@@ -6,10 +6,11 @@
 
 use lava_msg::{CommandRefusal, ControllerState as S, FaultCode};
 use lava_system_tests::controller::{ControllerProcess, PublisherProcess, Watch};
+use lava_system_tests::faults::FaultRow;
 use lava_system_tests::SimProcess;
 use std::net::Ipv4Addr;
 use std::sync::Mutex;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// One controller at a time: the machine has two cores.
 static SERIAL: Mutex<()> = Mutex::new(());
@@ -50,6 +51,7 @@ fn vision_killed_while_waiting_holds_and_reports_vision_stale() {
     assert!(s
         .watch
         .until(Duration::from_secs(2), |st| st.vision_stale == 0));
+    let injected = Instant::now();
     s.publisher.kill();
     assert!(
         s.watch
@@ -57,6 +59,7 @@ fn vision_killed_while_waiting_holds_and_reports_vision_stale() {
         "{:?}",
         s.watch
     );
+    let safe = injected.elapsed().as_secs_f64();
     s.watch.ticks.clear();
     // Poll all along: the telemetry subscriber buffers only a few ticks.
     s.watch.until(Duration::from_millis(500), |_| false);
@@ -74,6 +77,16 @@ fn vision_killed_while_waiting_holds_and_reports_vision_stale() {
     assert_eq!(s.sim.stat("violations"), 0);
     assert_eq!(s.sim.stat("watchdog_stops"), 0);
     assert!(s.ctl.running());
+    let mut row = FaultRow::since(
+        "vision killed (its command publisher)",
+        "controller waiting for a command",
+        injected,
+        "vision_stale raised; holds one constant target, still streaming",
+        "waiting at the observation pose",
+        0,
+    );
+    row.time_to_safe_s = safe;
+    row.record();
 }
 
 #[test]
@@ -84,6 +97,7 @@ fn vision_killed_during_execution_lets_the_committed_trajectory_complete() {
     assert!(s
         .watch
         .until(Duration::from_secs(10), |st| st.state == S::Execute as u32));
+    let injected = Instant::now();
     s.publisher.kill();
     assert!(
         s.watch
@@ -98,6 +112,15 @@ fn vision_killed_during_execution_lets_the_committed_trajectory_complete() {
         .until(Duration::from_secs(3), |st| st.vision_stale == 1));
     assert_eq!(s.watch.last.unwrap().fault, FaultCode::None as u32);
     assert_eq!(s.sim.stat("violations"), 0);
+    FaultRow::since(
+        "vision killed (its command publisher)",
+        "arm executing a direct scoop",
+        injected,
+        "the committed trajectory completes (lift, transfer, return), then vision_stale",
+        "waiting at the observation pose",
+        0,
+    )
+    .record();
 }
 
 #[test]
@@ -109,6 +132,7 @@ fn a_protective_stop_mid_trajectory_stops_and_never_resumes() {
         .watch
         .until(Duration::from_secs(10), |st| st.state == S::Execute as u32));
     std::thread::sleep(Duration::from_secs(2));
+    let injected = Instant::now();
     s.sim.dashboard("sim protective stop");
     assert!(
         s.watch.until(Duration::from_secs(3), |st| st.fault
@@ -117,6 +141,7 @@ fn a_protective_stop_mid_trajectory_stops_and_never_resumes() {
         "{:?}",
         s.watch
     );
+    let safe = injected.elapsed().as_secs_f64();
     let targets = s.sim.stat("targets");
     s.sim.dashboard("unlock protective stop");
     std::thread::sleep(Duration::from_secs(1));
@@ -130,6 +155,16 @@ fn a_protective_stop_mid_trajectory_stops_and_never_resumes() {
     );
     assert_eq!(s.sim.stat("violations"), 0);
     assert!(s.ctl.running());
+    let mut row = FaultRow::since(
+        "protective stop",
+        "arm executing a direct scoop",
+        injected,
+        "fault ProtectiveStop latched; no target after it; does not resume after the unlock",
+        "Faulted, waits for an operator",
+        0,
+    );
+    row.time_to_safe_s = safe;
+    row.record();
 }
 
 #[test]
@@ -142,6 +177,7 @@ fn the_simulator_closing_its_sockets_mid_stream_is_a_fault() {
         .until(Duration::from_secs(10), |st| st.state == S::Execute as u32));
     std::thread::sleep(Duration::from_secs(1));
     assert_eq!(s.sim.stat("violations"), 0);
+    let injected = Instant::now();
     s.sim.kill();
     let lost = [
         FaultCode::ConnectionLost as u32,
@@ -154,10 +190,21 @@ fn the_simulator_closing_its_sockets_mid_stream_is_a_fault() {
         "{:?}",
         s.watch
     );
+    let safe = injected.elapsed().as_secs_f64();
     std::thread::sleep(Duration::from_millis(500));
     s.watch.poll();
     assert_eq!(s.watch.last.unwrap().state, S::Faulted as u32);
     assert!(s.ctl.running(), "{}", s.ctl.log_text());
+    let mut row = FaultRow::since(
+        "the robot's RTDE socket closed (simulator killed)",
+        "arm executing a direct scoop",
+        injected,
+        "fault ConnectionLost or StaleState",
+        "Faulted; the robot side's watchdog stops the arm",
+        0,
+    );
+    row.time_to_safe_s = safe;
+    row.record();
 }
 
 #[test]
@@ -170,6 +217,7 @@ fn nan_out_of_range_and_unknown_commands_are_refused_with_their_reason() {
         (2, [0.03, 1.0, -0.5], CommandRefusal::OutOfRange),
         (42, [0.0; 3], CommandRefusal::UnknownKind),
     ];
+    let injected = Instant::now();
     for (kind, params, why) in cases {
         let seq = s.publisher.send(kind, params);
         assert!(
@@ -184,5 +232,15 @@ fn nan_out_of_range_and_unknown_commands_are_refused_with_their_reason() {
         assert_eq!(last.executing, 0);
     }
     assert_eq!(s.watch.last.unwrap().scoops, 0);
-    assert_eq!(s.sim.stat("violations"), 0);
+    let violations = s.sim.stat("violations");
+    assert_eq!(violations, 0);
+    FaultRow::since(
+        "a NaN, an out-of-range and an unknown command",
+        "controller waiting for a command",
+        injected,
+        "each refused with its reason (NotFinite, OutOfRange, UnknownKind); nothing planned",
+        "waiting at the observation pose",
+        violations,
+    )
+    .record();
 }

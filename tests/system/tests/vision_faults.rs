@@ -16,6 +16,7 @@ use lava_msg::{ports, CameraFrame, Header, VisionState};
 use lava_sim::camera::{CameraModel, Frame, Randomisation};
 use lava_sim::scene::BowlWorld;
 use lava_system_tests::controller::{scratch, ControllerProcess, Watch};
+use lava_system_tests::faults::FaultRow;
 use lava_system_tests::vision::{VisionProcess, VisionWatch};
 use lava_system_tests::SimProcess;
 use lava_vision::camera_pose::camera_pose;
@@ -37,7 +38,9 @@ fn tofu_frame() -> Frame {
     )
 }
 
-/// Publishes `frame` as a `CameraFrame` with the given size fields and pose.
+/// Publishes `frame` as a `CameraFrame` with the given size fields and pose, one byte changed
+/// per sequence number (a real sensor's noise: vision treats an image that stopped changing as
+/// a frozen camera).
 fn publish(
     publisher: &ports::IpcPublisher<CameraFrame>,
     frame: &Frame,
@@ -45,6 +48,22 @@ fn publish(
     width: u32,
     pose: [f64; 16],
 ) {
+    publish_image(publisher, frame, sequence, sequence, width, pose);
+}
+
+/// [`publish`] with the noise drawn from `noise` (the same `noise`: the same image).
+fn publish_image(
+    publisher: &ports::IpcPublisher<CameraFrame>,
+    frame: &Frame,
+    sequence: u64,
+    noise: u64,
+    width: u32,
+    pose: [f64; 16],
+) {
+    let mut noisy = frame.clone();
+    let at = (noise as usize * 61) % noisy.rgb.len();
+    noisy.rgb[at] ^= 1;
+    let frame = &noisy;
     let wc = WorkcellConfig::default();
     let mut sample = publisher.loan_uninit().unwrap();
     let p = sample.payload_mut().as_mut_ptr();
@@ -78,12 +97,13 @@ fn no_frames_means_camera_lost_and_no_command() {
     let prefix = format!("lava-test-{}-nocam", std::process::id());
     let dir = scratch(&prefix);
     let host = Ipv4Addr::new(127, 0, 0, 163);
-    let _sim = SimProcess::start(host, &[]);
+    let sim = SimProcess::start(host, &[]);
     let mut watch = Watch::new(&prefix);
     let _c = ControllerProcess::start(host, &prefix, "");
     assert!(watch.until(Duration::from_secs(30), |s| s.state == 2));
     let mut vw = VisionWatch::new(&prefix);
     let camera = format!("{prefix}/nobody");
+    let injected = Instant::now();
     let vision = VisionProcess::start(
         &dir,
         &[
@@ -112,6 +132,15 @@ fn no_frames_means_camera_lost_and_no_command() {
     assert!(vision.decisions().is_empty());
     // Heartbeats kept the controller's vision watchdog quiet.
     assert_eq!(s.vision_stale, 0, "{s:?}");
+    FaultRow::since(
+        "camera frames stop (none arrive)",
+        "vision looking, controller waiting",
+        injected,
+        "vision says camera lost, publishes no command, keeps the heartbeat",
+        "controller waiting at the observation pose",
+        sim.stat("violations"),
+    )
+    .record();
 }
 
 #[test]
@@ -119,7 +148,7 @@ fn bad_frames_are_skipped_and_counted_and_a_good_one_is_decided_on() {
     let prefix = format!("lava-test-{}-badcam", std::process::id());
     let dir = scratch(&prefix);
     let host = Ipv4Addr::new(127, 0, 0, 164);
-    let _sim = SimProcess::start(host, &[]);
+    let sim = SimProcess::start(host, &[]);
     let mut watch = Watch::new(&prefix);
     let _c = ControllerProcess::start(host, &prefix, "");
     assert!(watch.until(Duration::from_secs(30), |s| s.state == 2));
@@ -144,6 +173,7 @@ fn bad_frames_are_skipped_and_counted_and_a_good_one_is_decided_on() {
     let mut nan_pose = good_pose;
     nan_pose[7] = f64::NAN;
     let mut seq = 0;
+    let injected = Instant::now();
     // Two seconds of bad frames: the wrong size, then a broken pose.
     let until = Instant::now() + Duration::from_secs(2);
     while Instant::now() < until {
@@ -173,6 +203,82 @@ fn bad_frames_are_skipped_and_counted_and_a_good_one_is_decided_on() {
     let d = vision.decisions();
     assert_eq!(d.len(), 1, "{}", vision.log_text());
     assert_eq!(d[0]["primitive"], "wall_guided_scoop", "{}", d[0]);
+    FaultRow::since(
+        "bad camera frames (wrong size, NaN pose)",
+        "vision looking, controller waiting",
+        injected,
+        "each skipped and counted; the next good frame is decided on",
+        "one decision from a good frame",
+        sim.stat("violations"),
+    )
+    .record();
+}
+
+#[test]
+fn a_frozen_camera_is_a_lost_camera_and_gives_no_command() {
+    let prefix = format!("lava-test-{}-frozen", std::process::id());
+    let dir = scratch(&prefix);
+    let host = Ipv4Addr::new(127, 0, 0, 166);
+    let sim = SimProcess::start(host, &[]);
+    let mut watch = Watch::new(&prefix);
+    let _c = ControllerProcess::start(host, &prefix, "");
+    assert!(watch.until(Duration::from_secs(30), |s| s.state == 2));
+    let camera = format!("{prefix}/camera");
+    let node = ports::node().unwrap();
+    let publisher = ports::frame_publisher(&node, &camera).unwrap();
+    let mut vw = VisionWatch::new(&prefix);
+    let frame = tofu_frame();
+    let wc = WorkcellConfig::default();
+    let pose = camera_pose(&wc.observation_q, &wc.camera);
+    let mut seq = 0;
+    let vision = VisionProcess::start(
+        &dir,
+        &[
+            "--camera-service",
+            &camera,
+            "--service-prefix",
+            &prefix,
+            "--seconds",
+            "60",
+        ],
+    );
+    let injected = Instant::now();
+    let frozen = |s: &lava_msg::VisionStatus| {
+        s.state == VisionState::CameraLost as u32
+            && s.error == lava_msg::VisionError::CameraFrozen as u32
+    };
+    // Vision may decide once on the first frames (the image has not stopped changing yet);
+    // once that command is done it must see that the image never changed.
+    let until = Instant::now() + Duration::from_secs(45);
+    let mut seen = false;
+    while Instant::now() < until && !seen {
+        seq += 1;
+        // A new sequence number, the very same image.
+        publish_image(&publisher, &frame, seq, 0, FRAME_WIDTH as u32, pose);
+        seen = vw.until(Duration::from_millis(50), frozen);
+    }
+    assert!(
+        seen,
+        "vision did not call the camera frozen: {vw:?}\n{}",
+        vision.log_text()
+    );
+    assert!(
+        vision.log_text().contains("camera frozen"),
+        "{}",
+        vision.log_text()
+    );
+    // At most the one decision it may have made on the first frames, none after the freeze.
+    let decided = vision.decisions().len();
+    assert!(decided <= 1, "{decided} decisions on a frozen image");
+    FaultRow::since(
+        "camera frames freeze (same image repeated)",
+        "vision looking, controller waiting",
+        injected,
+        "vision says camera lost (frozen: the image stopped changing), no command",
+        "controller waiting at the observation pose",
+        sim.stat("violations"),
+    )
+    .record();
 }
 
 #[test]
@@ -215,6 +321,7 @@ fn a_faulted_controller_stops_vision_deciding() {
         "no command executed: {}",
         vision.log_text()
     );
+    let injected = Instant::now();
     let reply = sim.dashboard("sim protective stop");
     assert!(
         reply.contains("Protective stop"),
@@ -237,4 +344,13 @@ fn a_faulted_controller_stops_vision_deciding() {
         "{}",
         vision.log_text()
     );
+    FaultRow::since(
+        "protective stop, seen by vision",
+        "arm executing vision's first command",
+        injected,
+        "vision reports ControllerFaulted and stops deciding",
+        "controller Faulted, vision idle",
+        sim.stat("violations"),
+    )
+    .record();
 }

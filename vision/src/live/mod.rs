@@ -16,11 +16,13 @@
 //! [`VisionStatus`] and the log; SIGINT and SIGTERM end the loop cleanly.
 
 pub mod arm_watch;
+pub mod freeze;
 
 use crate::camera_pose::camera_pose;
 use crate::pipeline::{DecideError, Outcome, Pipeline};
 use crate::source::{FrameSource, SourceError, SourceFrame};
 use arm_watch::{ArmPhase, ArmWatch};
+use freeze::FreezeWatch;
 use lava_config::vision::LoopParams;
 use lava_config::WorkcellConfig;
 use lava_msg::ports::{self, IpcPublisher};
@@ -121,6 +123,7 @@ struct Live<'a> {
     last_sequence: u64,
     newest: Option<SourceFrame>,
     last_frame_ns: u64,
+    freeze: FreezeWatch,
     last_status_ns: u64,
     last_heartbeat_ns: u64,
     last_vision_status_ns: u64,
@@ -162,6 +165,7 @@ pub fn run(
         last_sequence: 0,
         newest: None,
         last_frame_ns: now,
+        freeze: FreezeWatch::new(now),
         last_status_ns: now,
         last_heartbeat_ns: 0,
         last_vision_status_ns: 0,
@@ -229,6 +233,9 @@ impl Live<'_> {
             Ok(Some(frame)) => {
                 self.status.frames += 1;
                 self.last_frame_ns = now;
+                if self.source.live() {
+                    self.freeze.observe(frame.rgb(), now);
+                }
                 self.newest = Some(frame);
             }
             Ok(None) => {}
@@ -315,6 +322,15 @@ impl Live<'_> {
         }
         if now.saturating_sub(self.last_frame_ns) > nanos(t.camera_lost_after) {
             self.warn_once("camera lost: no frame");
+            return VisionState::CameraLost;
+        }
+        if self.freeze.frozen(now, nanos(t.camera_lost_after)) {
+            self.status.error = VisionError::CameraFrozen as u32;
+            self.newest = None;
+            self.warn_once(&format!(
+                "camera frozen: the image has not changed for {:.1} s: not deciding",
+                t.camera_lost_after.as_secs_f64()
+            ));
             return VisionState::CameraLost;
         }
         match phase {

@@ -170,6 +170,10 @@ impl FrameSource for CaptureSource {
         }
     }
 
+    fn live(&self) -> bool {
+        matches!(self.target, Target::Device { .. })
+    }
+
     fn reopen(&mut self) -> Result<(), SourceError> {
         let (capture, _) = open_capture(&self.target)?;
         self.capture = capture;

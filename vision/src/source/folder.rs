@@ -50,6 +50,10 @@ impl FolderSource {
 }
 
 impl FrameSource for FolderSource {
+    fn live(&self) -> bool {
+        false
+    }
+
     fn poll(&mut self) -> Result<Option<SourceFrame>, SourceError> {
         let now = Instant::now();
         if now < self.next_at {

@@ -104,6 +104,14 @@ impl SourceFrame {
         self.shm().map(|f| f.camera_pose)
     }
 
+    /// The RGB bytes.
+    pub fn rgb(&self) -> &[u8] {
+        match self {
+            SourceFrame::Shm(s) => &s.payload().rgb,
+            SourceFrame::Owned { rgb, .. } => rgb,
+        }
+    }
+
     /// A view for the pipeline, with the given intrinsics and pose.
     pub fn view(&self, intrinsics: [f64; 4], camera_pose: [f64; 16]) -> FrameView<'_> {
         match self {
@@ -146,6 +154,10 @@ pub trait FrameSource {
     fn reopen(&mut self) -> Result<(), SourceError>;
     /// What it is, for messages.
     fn describe(&self) -> String;
+    /// A live camera (its image must keep changing: see `live::freeze`), not a recording.
+    fn live(&self) -> bool {
+        true
+    }
 }
 
 /// Opens the configured source; relative paths are taken from `base`.

@@ -200,7 +200,12 @@ fn run(
             ),
             Err(_) => return,
         };
-        let frame = snapshot.render(&model, &look);
+        // A real sensor's noise differs frame to frame (vision takes an image that stopped
+        // changing for a frozen camera): a new noise draw per frame, never none at all.
+        let mut noise = look.clone();
+        noise.noise_seed = look.noise_seed.wrapping_add(sequence);
+        noise.noise_sigma = look.noise_sigma.max(1.0);
+        let frame = snapshot.render(&model, &noise);
         if publish_frame(&publishers.frames, &frame, &model, sequence, capture_ns).is_err() {
             stats.send_errors.fetch_add(1, Ordering::Relaxed);
         } else {
