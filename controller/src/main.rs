@@ -40,6 +40,9 @@ enum Command {
         /// Write one CSV row per tick here.
         #[arg(long)]
         telemetry: Option<PathBuf>,
+        /// Rotate the telemetry file at this size (MiB): FILE becomes FILE.1, two files at most.
+        #[arg(long, default_value_t = 64.0)]
+        telemetry_max_mib: f64,
         /// Prefix of the iceoryx2 service names (several controllers on one machine).
         #[arg(long, default_value = "")]
         service_prefix: String,
@@ -182,6 +185,7 @@ fn main() -> anyhow::Result<()> {
             host,
             library,
             telemetry,
+            telemetry_max_mib,
             service_prefix,
             require_rt,
             seconds,
@@ -189,6 +193,7 @@ fn main() -> anyhow::Result<()> {
             let args = cmd::run::RunArgs {
                 library,
                 telemetry,
+                telemetry_max_bytes: (telemetry_max_mib.clamp(0.01, 1e6) * 1048576.0) as u64,
                 service_prefix,
                 require_rt,
                 seconds,

@@ -26,6 +26,8 @@ pub struct RunArgs {
     pub library: PathBuf,
     /// Telemetry CSV to write.
     pub telemetry: Option<PathBuf>,
+    /// Rotate it at this size.
+    pub telemetry_max_bytes: u64,
     /// Prefix of the iceoryx2 service names ("" = the standard names).
     pub service_prefix: String,
     /// Fail when real-time set-up fails.
@@ -55,6 +57,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
     let p = &args.service_prefix;
     let drain = TelemetryDrain {
         file: args.telemetry.clone(),
+        file_max_bytes: args.telemetry_max_bytes,
         status_service: service::scoped(p, service::CONTROLLER_STATUS),
         telemetry_service: service::scoped(p, service::TICK_TELEMETRY),
         status_every_ticks: cfg.rt.status_every_ticks,
@@ -111,7 +114,17 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         summary.fault
     );
     if let Ok(d) = drained {
-        println!("telemetry: {} rows, {} status messages", d.rows, d.statuses);
+        println!(
+            "telemetry: {} rows, {} status messages, {} rotations{}",
+            d.rows,
+            d.statuses,
+            d.rotations,
+            if d.write_failed {
+                ", a write failed (disk full?): rows after it lost"
+            } else {
+                ""
+            }
+        );
     }
     if summary.fault.is_none() {
         link.close(cfg.robot.timeout)

@@ -149,6 +149,9 @@ impl LoopTick {
             streaming,
             target_q: target,
             actual_q: state.actual_q,
+            command: newest
+                .filter(|c| c.kind != lava_msg::command::HEARTBEAT)
+                .map_or(Header::default(), |c| c.header),
         };
         TickRecord {
             telemetry,

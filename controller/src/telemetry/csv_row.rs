@@ -1,5 +1,6 @@
 //! The telemetry CSV: one row per tick — scheduled and actual wake (ns), compute time (ns),
-//! state, whether a target was streamed, target and actual joints (rad).
+//! state, whether a target was streamed, target and actual joints (rad), and the command the
+//! tick took (sequence, capture and publish ns; zeros when none).
 
 use lava_msg::TickTelemetry;
 use std::io::Write;
@@ -7,7 +8,8 @@ use std::io::Write;
 /// The header line.
 pub const HEADER: &str = "tick,scheduled_ns,woke_ns,compute_ns,state,streaming,\
 target_q0,target_q1,target_q2,target_q3,target_q4,target_q5,\
-actual_q0,actual_q1,actual_q2,actual_q3,actual_q4,actual_q5";
+actual_q0,actual_q1,actual_q2,actual_q3,actual_q4,actual_q5,\
+command_seq,command_capture_ns,command_publish_ns";
 
 /// Writes one row.
 pub fn write_row(out: &mut impl Write, t: &TickTelemetry) -> std::io::Result<()> {
@@ -19,7 +21,8 @@ pub fn write_row(out: &mut impl Write, t: &TickTelemetry) -> std::io::Result<()>
     for q in t.target_q.iter().chain(&t.actual_q) {
         write!(out, ",{q:.6}")?;
     }
-    writeln!(out)
+    let c = &t.command;
+    writeln!(out, ",{},{},{}", c.sequence, c.capture_ns, c.publish_ns)
 }
 
 /// The timing columns of one row.

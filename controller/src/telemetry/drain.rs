@@ -7,10 +7,9 @@
 
 use crate::rt::ring::{RingConsumer, RING_TICKS};
 use crate::rt::tick::TickRecord;
-use crate::telemetry::csv_row;
+use crate::telemetry::rotating::RotatingCsv;
 use lava_msg::ports::{self, PortOpenError};
 use lava_msg::{ControllerStatus, TickTelemetry};
-use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -47,6 +46,10 @@ pub struct DrainSummary {
     pub statuses: u64,
     /// The last status.
     pub last_status: ControllerStatus,
+    /// Times the telemetry file rotated.
+    pub rotations: u64,
+    /// A write failed (the disk full): rows after it were not written.
+    pub write_failed: bool,
 }
 
 /// Settings of the drain.
@@ -54,6 +57,8 @@ pub struct DrainSummary {
 pub struct TelemetryDrain {
     /// CSV file to write (none: publish only).
     pub file: Option<PathBuf>,
+    /// Rotate the file at this size (see [`RotatingCsv`]).
+    pub file_max_bytes: u64,
     /// Status service name.
     pub status_service: String,
     /// Telemetry service name.
@@ -106,17 +111,12 @@ impl TelemetryDrain {
             let status = ports::publisher::<ControllerStatus>(&node, &self.status_service)?;
             let telemetry = ports::publisher::<TickTelemetry>(&node, &self.telemetry_service)?;
             let file = match &self.file {
-                Some(path) => {
-                    let f = std::fs::File::create(path).map_err(|source| {
-                        TelemetryDrainError::File {
-                            path: path.clone(),
-                            source,
-                        }
-                    })?;
-                    let mut w = BufWriter::new(f);
-                    let _ = writeln!(w, "{}", csv_row::HEADER);
-                    Some(w)
-                }
+                Some(path) => Some(RotatingCsv::create(path, self.file_max_bytes).map_err(
+                    |source| TelemetryDrainError::File {
+                        path: path.clone(),
+                        source,
+                    },
+                )?),
                 None => None,
             };
             Ok::<_, TelemetryDrainError>((node, status, telemetry, file))
@@ -138,8 +138,9 @@ impl TelemetryDrain {
             while let Some(rec) = ring.pop() {
                 any = true;
                 if let Some(w) = file.as_mut() {
-                    if csv_row::write_row(w, &rec.telemetry).is_err() {
-                        tracing::warn!("telemetry file write failed; no more rows");
+                    if let Err(e) = w.write_row(&rec.telemetry) {
+                        tracing::warn!("telemetry file write failed ({e}); no more rows");
+                        summary.write_failed = true;
                         file = None;
                     }
                 }
@@ -163,6 +164,7 @@ impl TelemetryDrain {
         }
         if let Some(mut w) = file {
             let _ = w.flush();
+            summary.rotations = w.rotations();
         }
         summary
     }

@@ -59,7 +59,8 @@ pub struct TimingReport {
     pub png: PathBuf,
 }
 
-fn percentiles(v: &mut [f64]) -> Percentiles {
+/// Percentiles of `v` (sorted in place).
+pub fn percentiles(v: &mut [f64]) -> Percentiles {
     v.sort_by(f64::total_cmp);
     let at = |p: f64| {
         let i = ((v.len() as f64 - 1.0) * p).round() as usize;
@@ -108,7 +109,13 @@ pub fn report(file: &Path) -> Result<TimingReport, ReportBuildError> {
     }
     let (mut wake, period, mut compute) = series(&rows);
     let png = file.with_extension("png");
-    draw(&png, &period, &compute)?;
+    draw_histograms(
+        &png,
+        &[
+            ("period error (µs)", &period, BLUE, "µs", "ticks"),
+            ("compute time (µs)", &compute, RED, "µs", "ticks"),
+        ],
+    )?;
     let mut abs_period: Vec<f64> = period.iter().map(|x| x.abs()).collect();
     Ok(TimingReport {
         ticks: rows.len(),
@@ -119,19 +126,20 @@ pub fn report(file: &Path) -> Result<TimingReport, ReportBuildError> {
     })
 }
 
-fn draw(png: &Path, period: &[f64], compute: &[f64]) -> Result<(), ReportBuildError> {
+/// One histogram panel: title, data, colour, x unit, y unit.
+pub type Panel<'a> = (&'a str, &'a [f64], RGBColor, &'a str, &'a str);
+
+/// Draws one histogram per panel side by side into `png`.
+pub fn draw_histograms(png: &Path, specs: &[Panel<'_>]) -> Result<(), ReportBuildError> {
     let err = |e: String| ReportBuildError::Draw {
         path: png.to_path_buf(),
         message: e,
     };
-    let root = BitMapBackend::new(png, (1200, 500)).into_drawing_area();
+    let width = 600 * specs.len().max(1) as u32;
+    let root = BitMapBackend::new(png, (width, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-    let panels = root.split_evenly((1, 2));
-    let specs = [
-        ("period error (µs)", period, BLUE),
-        ("compute time (µs)", compute, RED),
-    ];
-    for (panel, (title, data, colour)) in panels.iter().zip(specs) {
+    let panels = root.split_evenly((1, specs.len().max(1)));
+    for (panel, &(title, data, colour, x_unit, y_unit)) in panels.iter().zip(specs) {
         let mut sorted = data.to_vec();
         sorted.sort_by(f64::total_cmp);
         // Range: 0.1 % to 99.9 % so that one huge outlier does not flatten the picture.
@@ -159,8 +167,8 @@ fn draw(png: &Path, period: &[f64], compute: &[f64]) -> Result<(), ReportBuildEr
             .map_err(|e| err(e.to_string()))?;
         chart
             .configure_mesh()
-            .x_desc("µs")
-            .y_desc("ticks")
+            .x_desc(x_unit)
+            .y_desc(y_unit)
             .draw()
             .map_err(|e| err(e.to_string()))?;
         chart

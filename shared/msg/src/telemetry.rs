@@ -23,4 +23,8 @@ pub struct TickTelemetry {
     pub target_q: [f64; 6],
     /// Measured joints, rad.
     pub actual_q: [f64; 6],
+    /// The primitive command this tick took (its sequence, capture and publish times), all
+    /// zero when it took none (heartbeats are not commands): the start of the latency chain
+    /// frame capture -> decision published -> taken by a tick.
+    pub command: Header,
 }

@@ -90,9 +90,9 @@ pub fn answer(command: &str, shared: &mut SharedRobot) -> Reply {
         "sim stats" => {
             let c = robot.counters();
             line(format!(
-                "targets={} violations={} protective_stops={} watchdog_stops={} scripts_refused={} programs_started={} targets_dropped={} tick={} last_violation={}",
+                "targets={} violations={} protective_stops={} watchdog_stops={} scripts_refused={} programs_started={} targets_dropped={} protocol_errors={} tick={} last_violation={}",
                 c.targets, c.violations, c.protective_stops, c.watchdog_stops, c.scripts_refused,
-                c.programs_started, c.targets_dropped, robot.tick(),
+                c.programs_started, c.targets_dropped, c.protocol_errors, robot.tick(),
                 robot.last_violation().map_or("none".to_owned(), |v| format!("{v:?}").replace(' ', ""))
             ))
         }

@@ -50,6 +50,9 @@ pub struct Counters {
     pub programs_started: u64,
     /// Targets dropped because more than the queue arrived in one period.
     pub targets_dropped: u64,
+    /// RTDE connections closed for a protocol error (a malformed or truncated package, a
+    /// set-up that breaks the protocol).
+    pub protocol_errors: u64,
 }
 
 /// A running control program and its protocol state.
@@ -133,6 +136,10 @@ impl Robot {
     /// The counters.
     pub fn counters(&self) -> Counters {
         self.counters
+    }
+    /// Counts an RTDE connection closed for a protocol error.
+    pub fn note_protocol_error(&mut self) {
+        self.counters.protocol_errors += 1;
     }
     /// Why the last target was refused.
     pub fn last_violation(&self) -> Option<TargetViolation> {

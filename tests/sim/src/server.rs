@@ -181,6 +181,12 @@ fn flush(stream: &mut TcpStream, out: &mut Vec<u8>, deadline: Option<Instant>) -
 }
 
 /// Tells the client why it is being dropped (a text message), then returns the error.
+fn note_protocol_error(shared: &Shared) {
+    if let Ok(mut w) = shared.robot.lock() {
+        w.robot.note_protocol_error();
+    }
+}
+
 fn refuse(stream: &mut TcpStream, v: ProtocolVersion, why: &str, out: &mut Vec<u8>) -> io::Error {
     let msg = ServerMessage::Text(TextMessage {
         message: clip_to_field(why),
@@ -234,6 +240,7 @@ fn rtde_loop(
         let tick = shared.signal.wait_past(seen_tick, Duration::from_millis(2));
         let eof = receive(stream, &mut rx)?;
         if let Err(e) = handle_frames(&mut rx, session, shared, out) {
+            note_protocol_error(shared);
             return Err(refuse(stream, session.version(), &e.to_string(), out));
         }
         let pending = rx.pending().len();
@@ -256,6 +263,7 @@ fn rtde_loop(
                 "truncated package: {pending} bytes received, the rest did not arrive within {} ms",
                 TRUNCATION_TIMEOUT.as_millis()
             );
+            note_protocol_error(shared);
             return Err(refuse(stream, session.version(), &why, out));
         }
         if tick > seen_tick {
