@@ -112,14 +112,46 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
     out
 }
 
+/// Why a bowl did not succeed, read from its row.
+fn why(r: &BowlRow) -> String {
+    let mut why = Vec::new();
+    if !r.cleared {
+        if r.ended.starts_with("budget") {
+            let per = r.eaten_fraction / f64::from(r.attempts.max(1));
+            let needed = if per > 0.0 {
+                format!("{:.0}", (0.95 / per).ceil())
+            } else {
+                "no number of".to_owned()
+            };
+            why.push(format!(
+                "too little per attempt: {} of the food per attempt, {needed} attempts needed at that rate",
+                pct(per)
+            ));
+        } else if r.ended.contains("refused") {
+            why.push("the controller could not plan what the policy kept asking for".to_owned());
+        } else if r.policy_done {
+            why.push("the policy declared the bowl done with food left".to_owned());
+        } else {
+            why.push(r.ended.clone());
+        }
+    }
+    if r.spill_fraction > 0.01 {
+        why.push(format!("spilled {} (tolerance 1 %)", pct(r.spill_fraction)));
+    }
+    if r.broken > 0 {
+        why.push(format!("broke {} of {} chunks", r.broken, r.chunks));
+    }
+    why.join("; ")
+}
+
 /// The bowls LAVA did not succeed on, with why.
 fn lava_failures(rows: &[BowlRow]) -> Vec<String> {
     rows.iter()
         .filter(|r| r.policy == "lava" && r.outcome != "success")
         .map(|r| {
             format!(
-                "- {} bowl {} (seed {}): {}; ended: {}; {} attempts, {} bites, eaten {}, spilled {}, {} of {} chunks broken, {} vision errors, {} refused",
-                r.setup, r.bowl, r.seed, r.outcome, r.ended, r.attempts, r.bites,
+                "- {} bowl {} (seed {}): {}: {}. Ended: {}; {} attempts, {} bites, eaten {}, spilled {}, {} of {} chunks broken, {} vision errors, {} refused",
+                r.setup, r.bowl, r.seed, r.outcome, why(r), r.ended, r.attempts, r.bites,
                 pct(r.eaten_fraction), pct(r.spill_fraction), r.broken, r.chunks, r.vision_errors, r.refused
             )
         })
