@@ -26,7 +26,8 @@ pub fn run(file: &Path) -> anyhow::Result<()> {
 
 /// The per-primitive latency chain, when the file has commands in it.
 fn primitives(file: &Path) -> anyhow::Result<()> {
-    let text = std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
     let rows: Vec<_> = text.lines().filter_map(latency::parse_row).collect();
     let chains = latency::chains(&rows);
     if chains.is_empty() {
@@ -34,7 +35,10 @@ fn primitives(file: &Path) -> anyhow::Result<()> {
         return Ok(());
     }
     println!("latency chain of {} primitive commands (ms):", chains.len());
-    for (name, (n, p)) in latency::STAGES.iter().zip(latency::stage_percentiles(&chains)) {
+    for (name, (n, p)) in latency::STAGES
+        .iter()
+        .zip(latency::stage_percentiles(&chains))
+    {
         println!(
             "{name:>30}: n {n:4}  p50 {:9.2}  p99 {:9.2}  max {:9.2}",
             p.p50, p.p99, p.max

@@ -110,7 +110,10 @@ mod tests {
         let old = std::fs::metadata(dir.join("t.csv.1")).unwrap().len();
         assert!(now <= 8192 + 512 && old <= 8192 + 512, "{now} {old}");
         let text = std::fs::read_to_string(&path).unwrap();
-        assert!(text.starts_with(csv_row::HEADER), "no header after rotation");
+        assert!(
+            text.starts_with(csv_row::HEADER),
+            "no header after rotation"
+        );
         let last = text.lines().last().unwrap();
         assert!(last.starts_with("4999,"), "{last}");
         let _ = std::fs::remove_dir_all(&dir);
