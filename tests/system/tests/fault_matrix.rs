@@ -110,18 +110,18 @@ fn signal_to_controller(signal: i32, name: &'static str, octet: u8) {
 
 #[test]
 fn sigint_to_the_controller_mid_primitive_stops_cleanly() {
-    signal_to_controller(libc::SIGINT, "SIGINT to lava-controller", 181);
+    signal_to_controller(libc::SIGINT, "SIGINT to lava-controller", 191);
 }
 
 #[test]
 fn sigterm_to_the_controller_mid_primitive_stops_cleanly() {
-    signal_to_controller(libc::SIGTERM, "SIGTERM to lava-controller", 182);
+    signal_to_controller(libc::SIGTERM, "SIGTERM to lava-controller", 192);
 }
 
 #[test]
 fn a_controller_restarted_mid_primitive_returns_to_observation_and_waits() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(183);
+    let mut r = rig(193);
     mid_primitive(&mut r);
     let injected = Instant::now();
     r.ctl.crash();
@@ -168,7 +168,7 @@ fn a_controller_restarted_mid_primitive_returns_to_observation_and_waits() {
 #[test]
 fn the_program_stopped_from_the_pendant_mid_primitive_is_a_fault() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(184);
+    let mut r = rig(194);
     mid_primitive(&mut r);
     let injected = Instant::now();
     r.sim.dashboard("stop");
@@ -203,7 +203,7 @@ fn the_program_stopped_from_the_pendant_mid_primitive_is_a_fault() {
 #[test]
 fn a_bad_configuration_line_is_refused_at_start_with_its_field() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 185), &[]);
+    let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 195), &[]);
     let dir = scratch("lava-fm-badcfg");
     let cfg = dir.join("controller.toml");
     std::fs::write(
@@ -254,8 +254,9 @@ fn first_error_line(text: &str) -> String {
         .collect()
 }
 
-fn vision_refuses(models: &std::path::Path, fault: &'static str, needle: &str) {
-    let dir = scratch("lava-fm-models");
+fn vision_refuses(name: &str, models: &std::path::Path, fault: &'static str, needle: &str) {
+    let prefix = format!("lava-fm-{}-{name}", std::process::id());
+    let dir = scratch(&prefix);
     let injected = Instant::now();
     let mut v = VisionProcess::start(
         &dir,
@@ -263,7 +264,7 @@ fn vision_refuses(models: &std::path::Path, fault: &'static str, needle: &str) {
             "--models",
             models.to_str().unwrap(),
             "--service-prefix",
-            "lava-fm-models",
+            &prefix,
             "--seconds",
             "10",
         ],
@@ -306,6 +307,7 @@ fn a_missing_model_is_refused_at_start_with_its_file() {
     let dir = models_copy("lava-fm-missing");
     std::fs::remove_file(dir.join("depthnet.onnx")).unwrap();
     vision_refuses(
+        "missing",
         &dir,
         "missing model (depthnet.onnx removed)",
         "depthnet.onnx",
@@ -317,6 +319,7 @@ fn a_corrupt_model_is_refused_at_start_with_its_file() {
     let dir = models_copy("lava-fm-corrupt");
     std::fs::write(dir.join("scoopnet.onnx"), b"this is not an ONNX model").unwrap();
     vision_refuses(
+        "corrupt",
         &dir,
         "corrupt model (scoopnet.onnx overwritten)",
         "scoopnet",
@@ -370,18 +373,18 @@ fn signal_to_vision(signal: i32, name: &'static str, octet: u8) {
 
 #[test]
 fn sigint_to_vision_exits_cleanly_and_the_controller_holds() {
-    signal_to_vision(libc::SIGINT, "SIGINT to lava-vision", 186);
+    signal_to_vision(libc::SIGINT, "SIGINT to lava-vision", 196);
 }
 
 #[test]
 fn sigterm_to_vision_exits_cleanly_and_the_controller_holds() {
-    signal_to_vision(libc::SIGTERM, "SIGTERM to lava-vision", 187);
+    signal_to_vision(libc::SIGTERM, "SIGTERM to lava-vision", 197);
 }
 
 #[test]
 fn after_a_protective_stop_the_operator_unlocks_restarts_and_the_meal_goes_on() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(188);
+    let mut r = rig(198);
     mid_primitive(&mut r);
     let injected = Instant::now();
     r.sim.dashboard("sim protective stop");
