@@ -3,11 +3,13 @@
 //! Replies end in `\n` only (ur_rtde does not strip `\r`) and use the real controller's exact
 //! words where clients compare them (`Stopped`, `Protective stop releasing`). Some commands
 //! exist only in the simulator, for tests: `sim stats` (counters as `key=value` pairs),
-//! `sim protective stop` (injects a protective stop), and the bowl world's `sim tally`,
+//! `sim protective stop` (injects a protective stop), `sim pause state` / `sim resume state`
+//! (the RTDE state stream stops and starts again, the socket open), `sim garble state` (the
+//! next state package is replaced by bytes that are not RTDE), and the bowl world's `sim tally`,
 //! `sim load NAME [SEED]` and `sim rotate bowl DEG` ([`crate::scene::commands`], answered by
 //! the server outside the robot's lock).
 
-use crate::shared_robot::SharedRobot;
+use crate::shared_robot::{SharedRobot, StateFault};
 use lava_rtde::robot_modes::{RUNTIME_PLAYING, SAFETY_MODE_PROTECTIVE_STOP};
 
 /// The greeting sent on connect.
@@ -99,6 +101,18 @@ pub fn answer(command: &str, shared: &mut SharedRobot) -> Reply {
         "sim protective stop" => {
             robot.protective_stop(None);
             line("Protective stop injected")
+        }
+        "sim pause state" => {
+            shared.state_fault = StateFault::Paused;
+            line("State stream paused")
+        }
+        "sim resume state" => {
+            shared.state_fault = StateFault::None;
+            line("State stream resumed")
+        }
+        "sim garble state" => {
+            shared.state_fault = StateFault::GarbleOnce;
+            line("Next state package garbled")
         }
         _ if cmd.starts_with("popup ") => line("showing popup"),
         _ => line(format!("could not understand: '{cmd}'")),

@@ -11,7 +11,7 @@ use crate::dashboard;
 use crate::program;
 use crate::scene::{commands, BowlWorld};
 use crate::session::{ConnId, Session, SessionError};
-use crate::shared_robot::SharedRobot;
+use crate::shared_robot::{SharedRobot, StateFault, GARBLED_PACKAGE};
 use crate::ticker::{self, TickSignal};
 use lava_config::{SimConfig, WorldConfig};
 use lava_rtde::{
@@ -268,13 +268,24 @@ fn rtde_loop(
         }
         if tick > seen_tick {
             seen_tick = tick;
-            let w = shared
+            let mut w = shared
                 .robot
                 .lock()
                 .map_err(|_| io::Error::other("robot lock poisoned"))?;
-            if let Err(e) = session.pack_state(&w.robot, out) {
-                drop(w);
-                return Err(refuse(stream, session.version(), &e.to_string(), out));
+            match w.state_fault {
+                StateFault::None => {
+                    if let Err(e) = session.pack_state(&w.robot, out) {
+                        drop(w);
+                        return Err(refuse(stream, session.version(), &e.to_string(), out));
+                    }
+                }
+                StateFault::Paused => {}
+                StateFault::GarbleOnce => {
+                    if session.started() {
+                        out.extend_from_slice(&GARBLED_PACKAGE);
+                        w.state_fault = StateFault::None;
+                    }
+                }
             }
         }
         flush(stream, out, None)?;

@@ -13,6 +13,8 @@
 //! * A bad configuration line: the controller refuses to start and names file, field, value.
 //! * A missing and a corrupt model: vision refuses to start and names the file.
 //! * SIGINT and SIGTERM to vision: it exits 0; the controller keeps holding.
+//! * The robot stops sending state (`sim pause state`): StaleState; a malformed package from
+//!   the robot (`sim garble state`): MalformedPackage. Latched, no target after either.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use lava_msg::{ControllerState as S, FaultCode};
@@ -431,4 +433,70 @@ fn after_a_protective_stop_the_operator_unlocks_restarts_and_the_meal_goes_on() 
     );
     row.time_to_safe_s = safe;
     row.record();
+}
+
+fn state_stream_fault(
+    octet: u8,
+    command: &str,
+    faults: &[FaultCode],
+    fault: &'static str,
+    reaction: &'static str,
+) {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let mut r = rig(octet);
+    mid_primitive(&mut r);
+    let injected = Instant::now();
+    let reply = r.sim.dashboard(command);
+    assert!(!reply.contains("could not understand"), "{reply}");
+    let codes: Vec<u32> = faults.iter().map(|f| *f as u32).collect();
+    assert!(
+        r.watch
+            .until(Duration::from_secs(3), |st| st.state == S::Faulted as u32
+                && codes.contains(&st.fault)),
+        "{command}: {:?}\n{}",
+        r.watch,
+        r.ctl.log_text()
+    );
+    let safe = injected.elapsed().as_secs_f64();
+    r.sim.dashboard("sim resume state");
+    let targets = r.sim.stat("targets");
+    std::thread::sleep(Duration::from_millis(500));
+    r.watch.poll();
+    assert_eq!(r.watch.last.unwrap().state, S::Faulted as u32, "resumed");
+    assert_eq!(r.sim.stat("targets"), targets, "streamed after the fault");
+    let violations = r.sim.stat("violations");
+    assert_eq!(violations, 0);
+    assert!(r.ctl.running(), "{}", r.ctl.log_text());
+    let mut row = FaultRow::since(
+        fault,
+        "arm executing a direct scoop",
+        injected,
+        reaction,
+        "Faulted (latched); no target after it",
+        violations,
+    );
+    row.time_to_safe_s = safe;
+    row.record();
+}
+
+#[test]
+fn the_robot_stopping_its_state_stream_is_a_fault() {
+    state_stream_fault(
+        199,
+        "sim pause state",
+        &[FaultCode::StaleState],
+        "the robot stops sending state (socket open)",
+        "fault StaleState after the staleness bound",
+    );
+}
+
+#[test]
+fn a_malformed_package_from_the_robot_is_a_fault() {
+    state_stream_fault(
+        200,
+        "sim garble state",
+        &[FaultCode::MalformedPackage, FaultCode::ConnectionLost],
+        "a malformed RTDE package from the robot",
+        "fault MalformedPackage: the link is not trusted",
+    );
 }
