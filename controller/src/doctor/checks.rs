@@ -178,7 +178,7 @@ fn remote_control(cfg: &ControllerConfig) -> Check {
     let r = &cfg.robot;
     let addr = SocketAddr::from((r.host, r.dashboard_port));
     match crate::link::dashboard::Dashboard::connect(addr, r.timeout)
-        .and_then(|mut d| d.command("is in remote control"))
+        .and_then(|mut d| d.command(crate::link::dashboard::DashboardCommand::IsInRemoteControl))
     {
         Ok(reply) if reply.trim() == "true" => Check::new("remote control", Level::Ok, "the arm is in remote control", ""),
         Ok(reply) => Check::new(

@@ -57,7 +57,7 @@ impl RobotLink {
         rtde.wait_for(r.timeout, "first state package", None, |_| true)?;
         if rtde.state().runtime_state == RUNTIME_PLAYING {
             tracing::warn!("a program is already running on the robot: stopping it");
-            dashboard.command("stop")?;
+            dashboard.command(dashboard::DashboardCommand::Stop)?;
             rtde.wait_for(r.timeout, "program to stop", None, |s| {
                 s.runtime_state != RUNTIME_PLAYING
             })?;
