@@ -92,8 +92,19 @@ fn run_to_end(dir: &Path, line: &str) -> String {
     check(line, out)
 }
 
-/// Runs until it prints `lava-sim ready`; the caller kills it.
-fn serve(dir: &Path, line: &str) -> Child {
+/// A child process killed when dropped (a failing assertion must not leave a simulator holding
+/// the test's ports).
+struct KillOnDrop(Child);
+
+impl Drop for KillOnDrop {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Runs until it prints `lava-sim ready`; killed when the guard drops.
+fn serve(dir: &Path, line: &str) -> KillOnDrop {
     let mut child = command(dir, &words(line))
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
@@ -103,6 +114,7 @@ fn serve(dir: &Path, line: &str) -> Child {
     BufReader::new(child.stdout.take().unwrap())
         .read_line(&mut first)
         .unwrap();
+    let child = KillOnDrop(child);
     assert!(first.contains("lava-sim ready"), "{line}: {first:?}");
     child
 }
@@ -133,7 +145,7 @@ fn every_readme_command_runs_as_documented() {
         .iter()
         .find(|l| l.starts_with("target/release/lava-sim serve"))
         .expect("the README documents lava-sim serve");
-    let mut sim = serve(&dir, serve_line);
+    let sim = serve(&dir, serve_line);
     let mut ran = Vec::new();
     for line in &lines {
         let w = words(line);
@@ -173,8 +185,7 @@ fn every_readme_command_runs_as_documented() {
         }
         ran.push(line.clone());
     }
-    let _ = sim.kill();
-    let _ = sim.wait();
+    drop(sim);
     for file in [
         "demos/library.json",
         "demos/plots",
