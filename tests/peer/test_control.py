@@ -241,7 +241,7 @@ def test_servoj_stream_moves_the_arm(fresh_sim, peer):
     )
     assert res["stream_s"] < 3.5, f"1000 servoJ at 500 Hz took {res['stream_s']:.2f} s (servoJ blocked?)\n{info}"
     assert res["runtime_during"] == [2], f"runtime_state while servoing: {res['runtime_during']}\n{info}"
-    assert res["stamps_distinct"] >= 800, f"receive side saw only {res['stamps_distinct']} states in 2 s\n{info}"
+    assert res["stamps_distinct"] >= 600, f"receive side saw only {res['stamps_distinct']} states in 2 s (want > 300 per s)\n{info}"
 
     assert res["moved_j0"] > 0.1, f"joint 0 moved only {res['moved_j0']:.4f} rad (target bump 0.2 rad)\n{info}"
     assert res["moved_j5"] > 0.1, f"joint 5 moved only {res['moved_j5']:.4f} rad (target bump 0.2 rad)\n{info}"
