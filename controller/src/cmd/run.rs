@@ -1,12 +1,12 @@
 //! `lava-controller run`: the feeding controller. Loads the trajectory library, starts the
-//! planner and telemetry threads (their ports first), opens the robot link, then runs the
-//! 500 Hz loop on its own real-time thread until Ctrl-C / SIGTERM (or `--seconds`).
+//! planner and telemetry threads (their ports first), then the real-time thread, which opens
+//! the robot link and runs the 500 Hz loop until Ctrl-C / SIGTERM (or `--seconds`, counted
+//! from the loop's first tick).
 
 use anyhow::Context;
 use lava_bc::{Planner, TrajectoryLibrary};
 use lava_config::ControllerConfig;
 use lava_controller::executor::{Executor, PlanWorker};
-use lava_controller::link::RobotLink;
 use lava_controller::rt::control_loop::{self, LoopParts};
 use lava_controller::rt::ring::{tick_ring, RING_TICKS};
 use lava_controller::rt::tick::{TickCore, TickRecord};
@@ -65,16 +65,15 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
     .spawn(ring_out, drain_stop.clone())
     .context("telemetry thread")?;
 
-    let link = RobotLink::open(cfg).with_context(|| format!("robot link to {}", cfg.robot.host))?;
-    tracing::info!("control program ready on {}", cfg.robot.host);
     let executor = Executor::new(cfg.executor, cfg.servo.period_s, handoff);
     let filter = SafetyFilter::new(cfg.limits, cfg.servo.period_s);
+    let started = Arc::new(AtomicBool::new(false));
     let parts = LoopParts {
-        link,
         core: TickCore::new(executor, filter),
         cfg: cfg.clone(),
         ring,
         stop: stop.clone(),
+        started: started.clone(),
         command_service: service::scoped(p, service::PRIMITIVE_COMMAND),
         require_rt: args.require_rt,
     };
@@ -83,6 +82,9 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         .spawn(move || control_loop::run(parts))
         .context("real-time thread")?;
     if let Some(seconds) = args.seconds {
+        while !started.load(Ordering::Relaxed) && !rt_thread.is_finished() {
+            std::thread::sleep(Duration::from_millis(5));
+        }
         let until = Instant::now() + Duration::from_secs_f64(seconds.clamp(0.0, 86_400.0));
         while Instant::now() < until && !stop.load(Ordering::Relaxed) && !rt_thread.is_finished() {
             std::thread::sleep(Duration::from_millis(20));

@@ -1,7 +1,11 @@
 //! The 500 Hz control loop, run on its own thread.
 //!
-//! Before the loop: real-time set-up of this thread ([`super::setup`]), the iceoryx2 node and
-//! the command subscriber (created and connected here, so the loop never connects). Each tick:
+//! Before the loop, in this order: real-time set-up of this thread ([`super::setup`]), the
+//! iceoryx2 node and the command subscriber (created and connected here, so the loop never
+//! connects), the tick's state, and last the robot link ([`RobotLink::open`]). The link opens
+//! on this thread, just before the first tick, because the control program's watchdog stops
+//! the program when no command arrives for its timeout: nothing slow may sit between the
+//! program becoming ready and the first tick (once, under load, the set-up above did). Each tick:
 //! sleep to the absolute deadline, then [`LoopTick::tick`] (poll the newest robot state, take
 //! the newest command, [`TickCore::tick`], send the servo target or servo stop), then push
 //! its [`TickRecord`] to the ring. The tick allocates nothing, takes no lock, logs nothing,
@@ -17,7 +21,7 @@ use super::loop_tick::LoopTick;
 use super::ring::{RingProducer, RING_TICKS};
 use super::setup::{self, RtReport, RtSetupError};
 use super::tick::{TickCore, TickRecord};
-use crate::link::RobotLink;
+use crate::link::{LinkError, RobotLink};
 use iceoryx2::port::update_connections::UpdateConnections;
 use lava_config::ControllerConfig;
 use lava_msg::ports::{self, PortOpenError};
@@ -35,6 +39,14 @@ pub enum ControlLoopStartError {
     /// The command subscriber could not be created.
     #[error(transparent)]
     Port(#[from] PortOpenError),
+    /// The robot link did not open.
+    #[error("robot link to {host}")]
+    Link {
+        /// The robot's address.
+        host: std::net::Ipv4Addr,
+        /// Why.
+        source: LinkError,
+    },
 }
 
 /// What the loop did.
@@ -52,11 +64,9 @@ pub struct LoopSummary {
     pub fault: Option<FaultCode>,
 }
 
-/// Everything the loop needs.
+/// Everything the loop needs (it opens the robot link itself).
 #[derive(Debug)]
 pub struct LoopParts {
-    /// The robot link (returned when the loop ends).
-    pub link: RobotLink,
     /// Executor and safety filter.
     pub core: TickCore,
     /// The configuration.
@@ -65,6 +75,8 @@ pub struct LoopParts {
     pub ring: RingProducer<TickRecord, RING_TICKS>,
     /// Set to end the loop.
     pub stop: Arc<AtomicBool>,
+    /// Set by the loop once the link is open and ticks begin.
+    pub started: Arc<AtomicBool>,
     /// The command service's name.
     pub command_service: String,
     /// Fail instead of warning when real-time set-up fails.
@@ -74,11 +86,11 @@ pub struct LoopParts {
 /// Runs the loop on the calling thread until `stop` is set; returns the link for closing.
 pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStartError> {
     let LoopParts {
-        mut link,
         mut core,
         cfg,
         mut ring,
         stop,
+        started,
         command_service,
         require_rt,
     } = parts;
@@ -88,6 +100,12 @@ pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStar
     let _ = commands.update_connections();
     let period_ns = ((cfg.servo.period_s * 1e9) as u64).max(1);
     let mut tick = LoopTick::new(&cfg);
+    let mut link = RobotLink::open(&cfg).map_err(|source| ControlLoopStartError::Link {
+        host: cfg.robot.host,
+        source,
+    })?;
+    tracing::info!("control program ready on {}", cfg.robot.host);
+    started.store(true, Ordering::SeqCst);
     let start = clock::now_ns().saturating_add(period_ns);
     let mut k = 0u64;
     while !stop.load(Ordering::Relaxed) {
