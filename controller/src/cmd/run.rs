@@ -105,7 +105,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         tracing::warn!("real time: {failure}");
     }
     println!(
-        "run: {} ticks, {} overruns, {} telemetry records dropped; PREEMPT_RT {}, SCHED_FIFO {:?}, memory locked {}, cpu {:?}; fault {:?}",
+        "run: {} ticks, {} overruns, {} telemetry records dropped; PREEMPT_RT {}, SCHED_FIFO {:?}, memory locked {}, cpu {:?}, idle states held {}; fault {:?}",
         summary.ticks,
         summary.overruns,
         ring_stats.dropped(),
@@ -113,6 +113,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         rt.fifo_priority,
         rt.memory_locked,
         rt.cpu,
+        rt.idle_states_held,
         summary.fault
     );
     if let Ok(d) = drained {

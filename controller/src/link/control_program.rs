@@ -6,7 +6,9 @@
 //! [`lava_rtde::register_protocol`], and the first line is its [`ProgramHeader`], which names
 //! the program and carries the servo numbers (the simulator recognises the program by it).
 //! The program speaks ur_rtde's register protocol: command 11 servoj, 16 servo stop, 255 stop;
-//! `output_int_register_0` 1 ready, 2 done. Its watchdog is the controller's own RTDE
+//! `output_int_register_0` 1 ready, 2 done, 3 arming: at start the program writes 3 and
+//! acts on nothing until the command register holds 0 (none), so a command an earlier session
+//! left there (a stop, a servoj target) is never carried out. Its watchdog is the controller's own RTDE
 //! watchdog on the command register: if no input package refreshes it for
 //! `watchdog_periods` periods, the controller stops the program, and the arm stops with it.
 
@@ -39,6 +41,11 @@ def lava_control():
     end
   end
   lava_thread = 0
+  # Act on no command left in the register by an earlier session: wait for "none" first.
+  write_output_integer_register({{STATE_REGISTER}}, {{ARMING}})
+  while read_input_integer_register({{COMMAND_REGISTER}}) != {{CMD_NONE}}:
+    sync()
+  end
   write_output_integer_register({{STATE_REGISTER}}, {{READY}})
   lava_running = True
   while lava_running:
@@ -87,7 +94,7 @@ pub fn render(p: &ServoParams) -> String {
     let min_frequency = 1.0 / (f64::from(p.watchdog_periods) * p.period_s);
     let int = |x: i32| x.to_string();
     let index = |x: usize| x.to_string();
-    let slots: [(&str, String); 20] = [
+    let slots: [(&str, String); 21] = [
         ("{{HEADER}}", header(p).line()),
         ("{{PERIOD}}", number(p.period_s)),
         ("{{LOOKAHEAD}}", number(p.lookahead_time)),
@@ -98,6 +105,7 @@ pub fn render(p: &ServoParams) -> String {
         ("{{STATE_REGISTER}}", index(STATE_REGISTER)),
         ("{{READY}}", int(state::READY)),
         ("{{DONE}}", int(state::DONE)),
+        ("{{ARMING}}", int(state::ARMING)),
         ("{{CMD_SERVOJ}}", int(cmd::SERVOJ)),
         ("{{CMD_SERVO_STOP}}", int(cmd::SERVO_STOP)),
         ("{{CMD_STOP_SCRIPT}}", int(cmd::STOP_SCRIPT)),
@@ -167,6 +175,17 @@ mod tests {
         assert!(s.contains("rtde_set_watchdog(\"input_int_register_0\", 20.000000, \"stop\")"));
         assert!(s.contains("if cmd == 11:") && s.contains("elif cmd == 255:"));
         assert!(s.contains("write_output_integer_register(0, 2)"));
+        let arming = s
+            .find("write_output_integer_register(0, 3)")
+            .expect("arming");
+        let wait = s
+            .find("while read_input_integer_register(0) != 0:")
+            .expect("arming wait");
+        let loop_start = s.find("while lava_running:").expect("main loop");
+        assert!(
+            arming < wait && wait < loop_start,
+            "arms before its loop:\n{s}"
+        );
         assert_eq!(s.lines().rev().find(|l| !l.is_empty()), Some("end"));
     }
 

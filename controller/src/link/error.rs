@@ -36,6 +36,16 @@ pub enum LinkError {
         /// Why.
         source: io::Error,
     },
+    /// The robot cannot be driven: powered off, brakes engaged, or stopped for safety.
+    #[error("the robot is not ready: robot_mode {robot_mode}, safety_mode {safety_mode} ({hint})")]
+    RobotNotReady {
+        /// `robot_mode` (7 = RUNNING).
+        robot_mode: i32,
+        /// `safety_mode` (1 = NORMAL).
+        safety_mode: i32,
+        /// What the operator does about it.
+        hint: &'static str,
+    },
     /// No reply within the timeout.
     #[error("no reply to {waiting_for} within {timeout:?}")]
     Timeout {

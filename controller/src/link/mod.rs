@@ -28,13 +28,19 @@ pub use state::RobotState;
 
 use lava_config::ControllerConfig;
 use lava_rtde::register_protocol as protocol;
-use lava_rtde::robot_modes::RUNTIME_PLAYING;
+use lava_rtde::robot_modes::{
+    ROBOT_MODE_RUNNING, RUNTIME_PLAYING, SAFETY_MODE_NORMAL, SAFETY_MODE_PROTECTIVE_STOP,
+};
 use protocol::cmd;
 use std::net::SocketAddr;
 use std::time::Duration;
 
 /// How long the control program may take to report ready after upload.
 pub const PROGRAM_START_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// State packages in a row that must show the program playing and ready before the link is
+/// open.
+const ARMED_PACKAGES: u32 = 5;
 
 /// A robot with LAVA's control program running.
 #[derive(Debug)]
@@ -43,6 +49,24 @@ pub struct RobotLink {
     pub rtde: RtdeClient,
     /// The dashboard client.
     pub dashboard: Dashboard,
+}
+
+/// Refuses a robot that cannot be driven, with what the operator should do.
+fn check_ready(s: &RobotState) -> Result<(), LinkError> {
+    let hint = if s.safety_mode == SAFETY_MODE_PROTECTIVE_STOP {
+        "protective stop: find the cause, then unlock it on the pendant or the dashboard"
+    } else if s.safety_mode != SAFETY_MODE_NORMAL {
+        "emergency or safeguard stop: release it, then power on and release the brakes"
+    } else if s.robot_mode != ROBOT_MODE_RUNNING {
+        "power on and release the brakes (pendant, or dashboard `power on`, `brake release`)"
+    } else {
+        return Ok(());
+    };
+    Err(LinkError::RobotNotReady {
+        robot_mode: s.robot_mode,
+        safety_mode: s.safety_mode,
+        hint,
+    })
 }
 
 impl RobotLink {
@@ -55,6 +79,7 @@ impl RobotLink {
         rtde.set_stop_deceleration(cfg.servo.stop_deceleration);
         let mut dashboard = Dashboard::connect(addr(r.dashboard_port), r.timeout)?;
         rtde.wait_for(r.timeout, "first state package", None, |_| true)?;
+        check_ready(rtde.state())?;
         if rtde.state().runtime_state == RUNTIME_PLAYING {
             tracing::warn!("a program is already running on the robot: stopping it");
             dashboard.command(dashboard::DashboardCommand::Stop)?;
@@ -66,8 +91,15 @@ impl RobotLink {
         let script = control_program::render(&cfg.servo);
         let mut upload = control_program::upload(addr(r.script_port), &script, r.timeout)?;
         let none = Some(cmd::NONE);
+        // Ready in ARMED_PACKAGES state packages in a row while "none" is being sent: the
+        // register can still show READY from an earlier program for a package or two after
+        // this one starts (it writes ARMING first).
+        let mut in_a_row = 0;
         let started = rtde.wait_for(PROGRAM_START_TIMEOUT, "control program ready", none, |s| {
-            s.runtime_state == RUNTIME_PLAYING && s.program_state == protocol::state::READY
+            let ready =
+                s.runtime_state == RUNTIME_PLAYING && s.program_state == protocol::state::READY;
+            in_a_row = if ready { in_a_row + 1 } else { 0 };
+            in_a_row >= ARMED_PACKAGES
         });
         match started {
             Ok(()) => Ok(RobotLink { rtde, dashboard }),

@@ -94,7 +94,7 @@ pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStar
         command_service,
         require_rt,
     } = parts;
-    let rt = setup::apply(&cfg.rt, require_rt)?;
+    let (rt, _hold) = setup::apply(&cfg.rt, require_rt)?;
     let node = ports::node()?;
     let mut commands = ports::subscriber::<PrimitiveCommand>(&node, &command_service)?;
     let _ = commands.update_connections();

@@ -1,8 +1,13 @@
 //! Real-time set-up of the calling thread: memory locking (mlockall), SCHED_FIFO at a
-//! priority for this thread only, CPU affinity; and whether the kernel is PREEMPT_RT.
+//! priority for this thread only, CPU affinity, no timer slack; the process-wide PM QoS
+//! request that keeps the CPUs out of deep idle states (`/dev/cpu_dma_latency` held at 0 us,
+//! as cyclictest does: waking from a deep C-state costs tens to hundreds of microseconds);
+//! and whether the kernel is PREEMPT_RT.
 //!
 //! Invariant: each step either succeeds or is reported in [`RtReport`] with its OS error;
-//! with `require` set the first failure is returned as an [`RtSetupError`] instead.
+//! with `require` set the first failure of mlockall, SCHED_FIFO or pinning is returned as an
+//! [`RtSetupError`] instead (the PM QoS request and the timer slack are best effort: a box
+//! without cpuidle has no such device). The request lasts as long as the [`RtHold`].
 
 use lava_config::RtParams;
 use thiserror::Error;
@@ -44,17 +49,53 @@ pub struct RtReport {
     pub cpu: Option<usize>,
     /// The kernel is PREEMPT_RT.
     pub preempt_rt: bool,
+    /// `/dev/cpu_dma_latency` is held at 0 us.
+    pub idle_states_held: bool,
     /// Steps that failed (empty when all succeeded), for a warning.
     pub failures: Vec<String>,
 }
 
+/// What must stay alive while the loop runs: the PM QoS request.
+#[derive(Debug, Default)]
+pub struct RtHold {
+    _cpu_dma_latency: Option<std::fs::File>,
+}
+
+/// Asks for 0 us wake-up latency from idle states (kept while the file stays open).
+fn hold_idle_states(report: &mut RtReport) -> Option<std::fs::File> {
+    use std::io::Write;
+    let path = "/dev/cpu_dma_latency";
+    let held = std::fs::OpenOptions::new()
+        .write(true)
+        .open(path)
+        .and_then(|mut f| f.write_all(&0i32.to_ne_bytes()).map(|()| f));
+    match held {
+        Ok(f) => {
+            report.idle_states_held = true;
+            Some(f)
+        }
+        Err(e) => {
+            report
+                .failures
+                .push(format!("{path}: {e} (idle states not held)"));
+            None
+        }
+    }
+}
+
 /// Applies `params` to the calling thread. Without `require`, failures are collected in the
 /// report; with it, the first failure is returned.
-pub fn apply(params: &RtParams, require: bool) -> Result<RtReport, RtSetupError> {
+pub fn apply(params: &RtParams, require: bool) -> Result<(RtReport, RtHold), RtSetupError> {
     let mut report = RtReport {
         preempt_rt: kernel_is_preempt_rt(),
         ..RtReport::default()
     };
+    let hold = RtHold {
+        _cpu_dma_latency: hold_idle_states(&mut report),
+    };
+    // SAFETY: prctl(PR_SET_TIMERSLACK) takes a plain integer and affects only this thread
+    // (an RT thread has no slack anyway; this covers the SCHED_OTHER fallback).
+    unsafe { libc::prctl(libc::PR_SET_TIMERSLACK, 1 as libc::c_ulong) };
     if params.lock_memory {
         // SAFETY: mlockall takes only flags and touches no memory of ours.
         let rc = unsafe { libc::mlockall(libc::MCL_CURRENT | libc::MCL_FUTURE) };
@@ -95,7 +136,7 @@ pub fn apply(params: &RtParams, require: bool) -> Result<RtReport, RtSetupError>
         };
         fail(&mut report, e, require)?;
     }
-    Ok(report)
+    Ok((report, hold))
 }
 
 fn fail(report: &mut RtReport, e: RtSetupError, require: bool) -> Result<(), RtSetupError> {

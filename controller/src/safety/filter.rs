@@ -12,7 +12,10 @@ use crate::link::RobotState;
 use lava_config::SafetyLimits;
 use lava_kinematics::Ur5e;
 use lava_msg::FaultCode;
-use lava_rtde::robot_modes::SAFETY_MODE_PROTECTIVE_STOP;
+use lava_rtde::robot_modes::{
+    SAFETY_MODE_PROTECTIVE_STOP, SAFETY_MODE_ROBOT_EMERGENCY_STOP,
+    SAFETY_MODE_SYSTEM_EMERGENCY_STOP,
+};
 
 /// What to send this tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,10 +105,12 @@ impl SafetyFilter {
             return SafetyOutput::Stop;
         }
         if !state.is_operational() {
-            let fault = if state.safety_mode == SAFETY_MODE_PROTECTIVE_STOP {
-                FaultCode::ProtectiveStop
-            } else {
-                FaultCode::RobotNotRunning
+            let fault = match state.safety_mode {
+                SAFETY_MODE_PROTECTIVE_STOP => FaultCode::ProtectiveStop,
+                SAFETY_MODE_ROBOT_EMERGENCY_STOP | SAFETY_MODE_SYSTEM_EMERGENCY_STOP => {
+                    FaultCode::EmergencyStop
+                }
+                _ => FaultCode::RobotNotRunning,
             };
             self.latch(fault);
             return SafetyOutput::Stop;

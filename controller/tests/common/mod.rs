@@ -166,6 +166,8 @@ pub fn memory_link(
         .robot
         .load_script(&script)
         .unwrap();
+    // The program arms on its first pass (the command register holds "none").
+    server.borrow_mut().shared.robot.step();
     (server, link)
 }
 

@@ -78,6 +78,8 @@ pub enum FaultCode {
     MalformedPackage = 7,
     /// The RTDE socket did not take a servo package within its tick: controlled stop.
     SendStalled = 8,
+    /// The robot is emergency stopped (the pendant's button or an external input).
+    EmergencyStop = 9,
 }
 
 impl FaultCode {
@@ -94,6 +96,7 @@ impl FaultCode {
             Planner,
             MalformedPackage,
             SendStalled,
+            EmergencyStop,
         ]
         .into_iter()
         .find(|s| *s as u32 == v)

@@ -23,6 +23,8 @@ pub struct Measurement {
     pub baseline: Option<f64>,
     /// Free text: what the baseline is, counts, conditions.
     pub note: String,
+    /// A ratio measured otherwise than value / baseline (the median of per-round ratios).
+    pub measured_ratio: Option<f64>,
 }
 
 impl Measurement {
@@ -34,6 +36,7 @@ impl Measurement {
             unit: unit.into(),
             baseline: None,
             note: String::new(),
+            measured_ratio: None,
         }
     }
 
@@ -43,15 +46,24 @@ impl Measurement {
         self
     }
 
+    /// Adds a baseline figure and the ratio measured against it (e.g. the median of the
+    /// per-round ratios, which is not the ratio of the medians).
+    pub fn against_ratio(mut self, baseline: f64, ratio: f64) -> Self {
+        self.baseline = Some(baseline);
+        self.measured_ratio = Some(ratio);
+        self
+    }
+
     /// Adds a note.
     pub fn note(mut self, note: impl Into<String>) -> Self {
         self.note = note.into();
         self
     }
 
-    /// value / baseline.
+    /// The measured ratio if there is one, else value / baseline.
     pub fn ratio(&self) -> Option<f64> {
-        self.baseline.filter(|b| *b != 0.0).map(|b| self.value / b)
+        self.measured_ratio
+            .or_else(|| self.baseline.filter(|b| *b != 0.0).map(|b| self.value / b))
     }
 }
 

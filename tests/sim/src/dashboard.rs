@@ -3,14 +3,19 @@
 //! Replies end in `\n` only (ur_rtde does not strip `\r`) and use the real controller's exact
 //! words where clients compare them (`Stopped`, `Protective stop releasing`). Some commands
 //! exist only in the simulator, for tests: `sim stats` (counters as `key=value` pairs),
-//! `sim protective stop` (injects a protective stop), `sim pause state` / `sim resume state`
+//! `sim protective stop` (injects a protective stop), `sim emergency stop` / `sim release
+//! emergency stop` (the pendant's button pressed and pulled out again; the operator then
+//! sends `power on` and `brake release`), `sim pause state` / `sim resume state`
 //! (the RTDE state stream stops and starts again, the socket open), `sim garble state` (the
 //! next state package is replaced by bytes that are not RTDE), and the bowl world's `sim tally`,
 //! `sim load NAME [SEED]` and `sim rotate bowl DEG` ([`crate::scene::commands`], answered by
 //! the server outside the robot's lock).
 
 use crate::shared_robot::{SharedRobot, StateFault};
-use lava_rtde::robot_modes::{RUNTIME_PLAYING, SAFETY_MODE_PROTECTIVE_STOP};
+use lava_rtde::robot_modes::{
+    ROBOT_MODE_IDLE, ROBOT_MODE_POWER_OFF, RUNTIME_PLAYING, SAFETY_MODE_PROTECTIVE_STOP,
+    SAFETY_MODE_ROBOT_EMERGENCY_STOP,
+};
 
 /// The greeting sent on connect.
 pub const GREETING: &str = "Connected: Universal Robots Dashboard Server";
@@ -44,12 +49,19 @@ pub fn answer(command: &str, shared: &mut SharedRobot) -> Reply {
         "get serial number" => line(robot.config().serial_number.clone()),
         "get robot model" => line("UR5"),
         "is in remote control" => line("true"),
-        "robotmode" => line("Robotmode: RUNNING"),
+        "robotmode" => line(format!(
+            "Robotmode: {}",
+            match robot.robot_mode() {
+                ROBOT_MODE_POWER_OFF => "POWER_OFF",
+                ROBOT_MODE_IDLE => "IDLE",
+                _ => "RUNNING",
+            }
+        )),
         "safetymode" | "safetystatus" => {
-            let word = if robot.safety_mode() == SAFETY_MODE_PROTECTIVE_STOP {
-                "PROTECTIVE_STOP"
-            } else {
-                "NORMAL"
+            let word = match robot.safety_mode() {
+                SAFETY_MODE_PROTECTIVE_STOP => "PROTECTIVE_STOP",
+                SAFETY_MODE_ROBOT_EMERGENCY_STOP => "ROBOT_EMERGENCY_STOP",
+                _ => "NORMAL",
             };
             let prefix = if cmd == "safetymode" {
                 "Safetymode"
@@ -77,14 +89,26 @@ pub fn answer(command: &str, shared: &mut SharedRobot) -> Reply {
         "pause" => line("Failed to execute: pause"),
         "play" => line("Failed to execute: play"),
         "unlock protective stop" => {
-            robot.unlock_protective_stop();
-            line("Protective stop releasing")
+            if robot.unlock_protective_stop() {
+                line("Protective stop releasing")
+            } else {
+                line("Cannot unlock protective stop: the robot is emergency stopped")
+            }
         }
         "close safety popup" => line("closing safety popup"),
         "close popup" => line("closing popup"),
-        "power on" => line("Powering on"),
+        "power on" => {
+            if robot.power_on() || robot.robot_mode() != ROBOT_MODE_POWER_OFF {
+                line("Powering on")
+            } else {
+                line("Failed to execute: power on (release the emergency stop first)")
+            }
+        }
         "power off" => line("Powering off"),
-        "brake release" => line("Brake releasing"),
+        "brake release" => {
+            robot.brake_release();
+            line("Brake releasing")
+        }
         "quit" => Reply {
             line: "Disconnected".to_owned(),
             close: true,
@@ -92,8 +116,8 @@ pub fn answer(command: &str, shared: &mut SharedRobot) -> Reply {
         "sim stats" => {
             let c = robot.counters();
             line(format!(
-                "targets={} violations={} protective_stops={} watchdog_stops={} scripts_refused={} programs_started={} targets_dropped={} protocol_errors={} tick={} last_violation={}",
-                c.targets, c.violations, c.protective_stops, c.watchdog_stops, c.scripts_refused,
+                "targets={} violations={} protective_stops={} emergency_stops={} watchdog_stops={} scripts_refused={} programs_started={} targets_dropped={} protocol_errors={} tick={} last_violation={}",
+                c.targets, c.violations, c.protective_stops, c.emergency_stops, c.watchdog_stops, c.scripts_refused,
                 c.programs_started, c.targets_dropped, c.protocol_errors, robot.tick(),
                 robot.last_violation().map_or("none".to_owned(), |v| format!("{v:?}").replace(' ', ""))
             ))
@@ -101,6 +125,14 @@ pub fn answer(command: &str, shared: &mut SharedRobot) -> Reply {
         "sim protective stop" => {
             robot.protective_stop(None);
             line("Protective stop injected")
+        }
+        "sim emergency stop" => {
+            robot.emergency_stop();
+            line("Emergency stop pressed")
+        }
+        "sim release emergency stop" => {
+            robot.release_emergency_stop();
+            line("Emergency stop released")
         }
         "sim pause state" => {
             shared.state_fault = StateFault::Paused;

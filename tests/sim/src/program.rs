@@ -47,6 +47,14 @@ pub enum ScriptRefusal {
     /// The robot is in protective stop.
     #[error("the robot is in protective stop: unlock it first")]
     ProtectiveStop,
+    /// The robot is not running (powered off or idle after an emergency stop).
+    #[error("the robot is not running (robot_mode {robot_mode}, safety_mode {safety_mode}): release the emergency stop, power on, release the brakes")]
+    NotRunning {
+        /// `robot_mode`.
+        robot_mode: i32,
+        /// `safety_mode`.
+        safety_mode: i32,
+    },
 }
 
 /// Recognises a complete uploaded script.

@@ -9,8 +9,12 @@
 //! Invariants: a servo target reaches the arm only if it passed [`Arm::check_target`]; a
 //! refused one, or a joint deviating too far from its target ([`Arm::step`]), puts the robot
 //! in protective stop (safety mode 3), which only
-//! [`Robot::unlock_protective_stop`] clears; the program runs (runtime state 2) only after a
-//! recognised script was loaded and while the robot is not protective-stopped.
+//! [`Robot::unlock_protective_stop`] clears. An emergency stop ([`Robot::emergency_stop`],
+//! safety mode 7) stops the program, brakes the arm and cuts its power (robot mode 3); the
+//! operator releases the button, powers on (mode 5) and releases the brakes (mode 7), in that
+//! order, and unlocking a protective stop does nothing to it. The program runs (runtime state
+//! 2) only after a recognised script was loaded while the robot runs (mode 7) in safety
+//! mode normal.
 
 use crate::arm::{Arm, ServoLaw, TargetViolation};
 use crate::program::{ProgramKind, ScriptRefusal};
@@ -20,9 +24,10 @@ use lava_rtde::register_protocol::{
     cmd, state, ServoJ, ARGUMENT_REGISTER, COMMAND_REGISTER, STATE_REGISTER,
 };
 use lava_rtde::robot_modes::{
-    ROBOT_MODE_RUNNING, ROBOT_STATUS_POWER_ON, ROBOT_STATUS_PROGRAM_RUNNING, RUNTIME_PLAYING,
-    RUNTIME_STOPPED, SAFETY_MODE_NORMAL, SAFETY_MODE_PROTECTIVE_STOP, SAFETY_STATUS_NORMAL,
-    SAFETY_STATUS_PROTECTIVE_STOPPED,
+    ROBOT_MODE_IDLE, ROBOT_MODE_POWER_OFF, ROBOT_MODE_RUNNING, ROBOT_STATUS_POWER_ON,
+    ROBOT_STATUS_PROGRAM_RUNNING, RUNTIME_PLAYING, RUNTIME_STOPPED, SAFETY_MODE_NORMAL,
+    SAFETY_MODE_PROTECTIVE_STOP, SAFETY_MODE_ROBOT_EMERGENCY_STOP, SAFETY_STATUS_EMERGENCY_STOPPED,
+    SAFETY_STATUS_NORMAL, SAFETY_STATUS_PROTECTIVE_STOPPED, SAFETY_STATUS_ROBOT_EMERGENCY_STOPPED,
 };
 
 /// One servoj target as a client sent it (the register protocol's command).
@@ -42,6 +47,8 @@ pub struct Counters {
     pub violations: u64,
     /// Protective stops.
     pub protective_stops: u64,
+    /// Emergency stops.
+    pub emergency_stops: u64,
     /// Programs stopped by their watchdog.
     pub watchdog_stops: u64,
     /// Scripts refused.
@@ -63,6 +70,9 @@ struct Running {
     awaiting_clear: bool,
     /// Watchdog period in ticks, once set.
     watchdog_ticks: Option<u64>,
+    /// The program has seen the command register at NONE since it started (LAVA's program
+    /// acts on no command before that; ur_rtde's is armed from the start).
+    armed: bool,
 }
 
 /// The simulated controller.
@@ -73,7 +83,10 @@ pub struct Robot {
     arm: Arm,
     /// Registers (public: the RTDE sessions read and write them).
     pub registers: Registers,
+    robot_mode: i32,
     safety_mode: i32,
+    /// The emergency-stop button is pressed (released by the operator).
+    emergency_stop_pressed: bool,
     program: Option<Running>,
     queue: heapless::Vec<ServoTarget, QUEUE>,
     counters: Counters,
@@ -89,7 +102,9 @@ impl Robot {
             tick: 0,
             arm,
             registers: Registers::default(),
+            robot_mode: ROBOT_MODE_RUNNING,
             safety_mode: SAFETY_MODE_NORMAL,
+            emergency_stop_pressed: false,
             program: None,
             queue: heapless::Vec::new(),
             counters: Counters::default(),
@@ -115,7 +130,7 @@ impl Robot {
     }
     /// `robot_mode`.
     pub fn robot_mode(&self) -> i32 {
-        ROBOT_MODE_RUNNING
+        self.robot_mode
     }
     /// `safety_mode`.
     pub fn safety_mode(&self) -> i32 {
@@ -145,20 +160,28 @@ impl Robot {
     pub fn last_violation(&self) -> Option<TargetViolation> {
         self.last_violation
     }
-    /// `robot_status_bits`: power on, and program running while a program runs.
+    /// `robot_status_bits`: power on (unless powered off), and program running while a
+    /// program runs.
     pub fn robot_status_bits(&self) -> u32 {
-        if self.program.is_some() {
-            ROBOT_STATUS_POWER_ON | ROBOT_STATUS_PROGRAM_RUNNING
+        let power = if self.robot_mode == ROBOT_MODE_POWER_OFF {
+            0
         } else {
             ROBOT_STATUS_POWER_ON
+        };
+        if self.program.is_some() {
+            power | ROBOT_STATUS_PROGRAM_RUNNING
+        } else {
+            power
         }
     }
-    /// `safety_status_bits`: normal, or protective stopped.
+    /// `safety_status_bits`: normal, protective stopped, or emergency stopped.
     pub fn safety_status_bits(&self) -> u32 {
-        if self.safety_mode == SAFETY_MODE_PROTECTIVE_STOP {
-            SAFETY_STATUS_PROTECTIVE_STOPPED
-        } else {
-            SAFETY_STATUS_NORMAL
+        match self.safety_mode {
+            SAFETY_MODE_PROTECTIVE_STOP => SAFETY_STATUS_PROTECTIVE_STOPPED,
+            SAFETY_MODE_ROBOT_EMERGENCY_STOP => {
+                SAFETY_STATUS_ROBOT_EMERGENCY_STOPPED | SAFETY_STATUS_EMERGENCY_STOPPED
+            }
+            _ => SAFETY_STATUS_NORMAL,
         }
     }
 
@@ -172,21 +195,31 @@ impl Robot {
                 return Err(e);
             }
         };
-        if self.safety_mode != SAFETY_MODE_NORMAL {
+        if self.safety_mode == SAFETY_MODE_PROTECTIVE_STOP {
             self.counters.scripts_refused += 1;
             return Err(ScriptRefusal::ProtectiveStop);
+        }
+        if self.robot_mode != ROBOT_MODE_RUNNING || self.safety_mode != SAFETY_MODE_NORMAL {
+            self.counters.scripts_refused += 1;
+            return Err(ScriptRefusal::NotRunning {
+                robot_mode: self.robot_mode,
+                safety_mode: self.safety_mode,
+            });
         }
         let watchdog_ticks = match kind {
             ProgramKind::Lava(h) => Some(u64::from(h.watchdog_periods)),
             ProgramKind::UrRtde => None,
         };
+        let armed = matches!(kind, ProgramKind::UrRtde);
         self.program = Some(Running {
             kind,
             awaiting_clear: false,
             watchdog_ticks,
+            armed,
         });
         self.registers.int_written_at[COMMAND_REGISTER] = self.tick;
-        self.registers.output.int[STATE_REGISTER] = state::READY;
+        self.registers.output.int[STATE_REGISTER] =
+            if armed { state::READY } else { state::ARMING };
         self.counters.programs_started += 1;
         Ok(kind)
     }
@@ -209,9 +242,54 @@ impl Robot {
         self.arm.stop(self.cfg.max_acceleration);
     }
 
-    /// Dashboard `unlock protective stop`.
-    pub fn unlock_protective_stop(&mut self) {
+    /// Dashboard `unlock protective stop`: clears a protective stop; false (and nothing
+    /// changes) while the robot is emergency stopped.
+    pub fn unlock_protective_stop(&mut self) -> bool {
+        if self.safety_mode == SAFETY_MODE_ROBOT_EMERGENCY_STOP {
+            return false;
+        }
         self.safety_mode = SAFETY_MODE_NORMAL;
+        true
+    }
+
+    /// The emergency-stop button is pressed: the program ends, the arm brakes at its
+    /// acceleration limit and loses power (robot mode POWER_OFF).
+    pub fn emergency_stop(&mut self) {
+        self.emergency_stop_pressed = true;
+        self.safety_mode = SAFETY_MODE_ROBOT_EMERGENCY_STOP;
+        self.robot_mode = ROBOT_MODE_POWER_OFF;
+        self.counters.emergency_stops += 1;
+        self.program = None;
+        self.queue.clear();
+        self.arm.stop(self.cfg.max_acceleration);
+    }
+
+    /// The operator releases the emergency-stop button: safety mode normal, the arm still
+    /// without power.
+    pub fn release_emergency_stop(&mut self) {
+        if self.emergency_stop_pressed {
+            self.emergency_stop_pressed = false;
+            self.safety_mode = SAFETY_MODE_NORMAL;
+        }
+    }
+
+    /// Dashboard `power on`: POWER_OFF -> IDLE unless the button is still pressed. False
+    /// when it did nothing.
+    pub fn power_on(&mut self) -> bool {
+        if self.emergency_stop_pressed || self.robot_mode != ROBOT_MODE_POWER_OFF {
+            return false;
+        }
+        self.robot_mode = ROBOT_MODE_IDLE;
+        true
+    }
+
+    /// Dashboard `brake release`: IDLE -> RUNNING. False when it did nothing.
+    pub fn brake_release(&mut self) -> bool {
+        if self.robot_mode != ROBOT_MODE_IDLE {
+            return false;
+        }
+        self.robot_mode = ROBOT_MODE_RUNNING;
+        true
     }
 
     /// An input package wrote the command register (the watchdog's variable).
@@ -261,6 +339,16 @@ impl Robot {
                 self.stop_program();
                 return;
             }
+        }
+        if !running.armed {
+            // LAVA's program: nothing left by an earlier session is carried out.
+            self.queue.clear();
+            if self.registers.input.int[COMMAND_REGISTER] == cmd::NONE {
+                running.armed = true;
+                self.registers.output.int[STATE_REGISTER] = state::READY;
+            }
+            self.program = Some(running);
+            return;
         }
         // Targets that arrived before this pass's command belong to the stream it may end.
         self.apply_servo_queue();

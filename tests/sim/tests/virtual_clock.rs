@@ -4,7 +4,7 @@
 
 use lava_config::SimConfig;
 use lava_kinematics::JointViolation;
-use lava_rtde::register_protocol::cmd;
+use lava_rtde::register_protocol::{cmd, state};
 use lava_rtde::robot_modes::{
     RUNTIME_PLAYING, RUNTIME_STOPPED, SAFETY_MODE_NORMAL as SAFETY_NORMAL,
     SAFETY_MODE_PROTECTIVE_STOP as SAFETY_PROTECTIVE_STOP,
@@ -25,6 +25,12 @@ fn running_robot() -> Robot {
         Ok(ProgramKind::Lava(_))
     ));
     assert_eq!(r.runtime_state(), RUNTIME_PLAYING);
+    assert_eq!(r.registers.output.int[0], state::ARMING);
+    // The program arms on the first pass that sees "none" in the command register.
+    r.registers.input.int[0] = cmd::NONE;
+    r.note_command_written();
+    r.step();
+    assert_eq!(r.registers.output.int[0], state::READY);
     r
 }
 
@@ -333,6 +339,7 @@ fn a_nan_or_a_target_beyond_the_joint_limit_is_refused() {
     };
     let mut r = Robot::new(cfg);
     r.load_script(LAVA_SCRIPT).unwrap();
+    r.step(); // arms: the command register holds "none"
     servo_tick(&mut r, [6.2834, 0.0, 0.0, 0.0, 0.0, 0.0], 0.1);
     assert!(matches!(
         r.last_violation(),
@@ -369,8 +376,32 @@ fn one_shot_commands_signal_done_until_cleared_and_255_ends_the_program() {
 }
 
 #[test]
+fn lavas_program_acts_on_no_command_left_from_an_earlier_session() {
+    let mut r = Robot::new(SimConfig::default());
+    // The previous controller's last words: stop the program, and a far servoj target.
+    r.registers.input.int[0] = cmd::STOP_SCRIPT;
+    r.load_script(LAVA_SCRIPT).unwrap();
+    let q0 = r.arm().q();
+    for _ in 0..10 {
+        r.step();
+    }
+    assert_eq!(r.runtime_state(), RUNTIME_PLAYING, "a stale stop ended it");
+    assert_eq!(r.registers.output.int[0], state::ARMING);
+    let mut far = q0;
+    far[0] += 0.3;
+    hold(&mut r, far, 0.1, 50);
+    assert_eq!(r.arm().q(), q0, "a stale servoj target moved the arm");
+    assert_eq!(r.registers.output.int[0], state::ARMING);
+    r.registers.input.int[0] = cmd::NONE;
+    r.note_command_written();
+    r.step();
+    assert_eq!(r.registers.output.int[0], state::READY);
+}
+
+#[test]
 fn the_watchdog_stops_a_program_whose_commands_stop() {
     let mut r = running_robot();
+    r.note_command_written(); // the client's last write
     for _ in 0..25 {
         r.step();
     }

@@ -24,6 +24,7 @@ fn the_spoon_follows_the_arm_on_the_virtual_clock() {
     cfg.food.chunks = 2;
     let world = BowlWorld::new(&cfg).unwrap();
     let mut d = SceneDriver::new(robot, world);
+    d.step(); // the program arms: the command register holds "none"
     let q0 = d.robot.arm().q();
     let tool = Ur5e::with_tool_length(cfg.spoon.length);
     for k in 0..500 {
@@ -54,5 +55,5 @@ fn the_spoon_follows_the_arm_on_the_virtual_clock() {
     let got = d.world.spoon().pose;
     let err = (want.translation.vector - got.translation.vector).norm();
     assert!(err < 1e-9, "spoon {got:?} is not at the arm's tip {want:?}");
-    assert_eq!(d.world.steps(), 500);
+    assert_eq!(d.world.steps(), 501, "one step to arm, 500 servoing");
 }

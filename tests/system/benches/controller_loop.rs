@@ -5,9 +5,15 @@
 //!    times publish -> end of the controller tick that used it (servo package sent; the
 //!    status header's publish time), same CLOCK_MONOTONIC; plus one direct scoop, publish ->
 //!    first servo target of its trajectory (includes planning).
-//! 2. Wake-up latency: the loop's actual - scheduled wake over 10 000 ticks (its telemetry
-//!    CSV), against `cyclictest -t1 -p80 -i2000 -l10000` run right after in the same command;
-//!    ratio at p50 and p99.
+//! 2. Wake-up latency: the loop's actual - scheduled wake (its telemetry CSV) against
+//!    `cyclictest -m -t1 -p80 -i2000`, in alternating rounds of 5000 ticks each (loop,
+//!    cyclictest, loop, ...; 5 of each, the simulator running throughout), because one round
+//!    of each swings with whatever else the shared machine does. Reported: the median over
+//!    the rounds of the per-round ratio loop / cyclictest, at p50 and p99. Both sleep the same
+//!    way (`clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)` to `start + k * period`, the
+//!    timestamp read right after), both at SCHED_FIFO 80 with memory locked, both with
+//!    `/dev/cpu_dma_latency` held at 0 (cyclictest does it by default; the controller since
+//!    its RT set-up does too).
 //!
 //! Run with `cargo bench -p lava-system-tests --bench controller_loop` (needs the release
 //! `lava-sim` and `lava-controller`: `cargo build --release -p lava-sim -p lava-controller`).
@@ -24,7 +30,9 @@ use std::process::Command;
 use std::time::Duration;
 
 const COMMANDS: u64 = 200;
-const WAKE_TICKS: usize = 10_000;
+const ROUND_TICKS: usize = 5_000;
+const ROUNDS: usize = 5;
+const RT_CONFIG: &str = "[rt]\npriority = 80\nlock_memory = true\n";
 
 fn cyclictest(loops: usize) -> Option<Vec<f64>> {
     let out = Command::new("cyclictest")
@@ -55,15 +63,55 @@ fn cyclictest(loops: usize) -> Option<Vec<f64>> {
     (!samples.is_empty()).then_some(samples)
 }
 
+/// One loop round and the cyclictest round after it (us).
+#[derive(Debug)]
+struct WakeRound {
+    loop_p50: f64,
+    loop_p99: f64,
+    loop_max: f64,
+    cyclic: Option<(f64, f64)>,
+}
+
+fn median(values: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = values.collect();
+    percentile(&mut v, 50.0)
+}
+
+/// The controller's `run:` summary line (RT set-up, overruns).
+fn run_line(ctl: &ControllerProcess) -> String {
+    ctl.log_text()
+        .lines()
+        .find(|l| l.starts_with("run:"))
+        .unwrap_or("")
+        .to_owned()
+}
+
+/// Runs the controller for `ROUND_TICKS` ticks and returns each tick's wake-up latency (us).
+fn loop_round(sim: &SimProcess, prefix: &str) -> Vec<f64> {
+    let mut watch = Watch::new(prefix);
+    let mut ctl = ControllerProcess::start(sim.host, prefix, RT_CONFIG);
+    assert!(
+        watch.until(Duration::from_secs(30), |s| s.state
+            == S::WaitCommand as u32),
+        "{}",
+        ctl.log_text()
+    );
+    std::thread::sleep(Duration::from_secs_f64(ROUND_TICKS as f64 * 0.002 + 0.5));
+    assert!(ctl.interrupt(Duration::from_secs(60)), "{}", ctl.log_text());
+    let text = std::fs::read_to_string(&ctl.telemetry).unwrap();
+    let rows: Vec<_> = text.lines().filter_map(parse_timing).collect();
+    let tail = rows.len().saturating_sub(ROUND_TICKS);
+    rows[tail..]
+        .iter()
+        .map(|r| r.woke_ns.saturating_sub(r.scheduled_ns) as f64 / 1e3)
+        .collect()
+}
+
 fn main() {
     let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 130), &[]);
     let prefix = "lava-bench-130";
     let mut watch = Watch::new(prefix);
-    let mut ctl = ControllerProcess::start(
-        sim.host,
-        prefix,
-        "[rt]\npriority = 80\nlock_memory = true\n",
-    );
+    let mut ctl = ControllerProcess::start(sim.host, prefix, RT_CONFIG);
     assert!(
         watch.until(Duration::from_secs(30), |s| s.state
             == S::WaitCommand as u32),
@@ -121,25 +169,26 @@ fn main() {
         .find(|x| x.state == S::Execute as u32)
         .map(|x| x.header.publish_ns.saturating_sub(t) as f64 / 1e6);
 
-    // 2. wake-up latency of the loop (its telemetry), then cyclictest.
-    std::thread::sleep(Duration::from_secs_f64(WAKE_TICKS as f64 * 0.002));
     assert!(ctl.interrupt(Duration::from_secs(60)), "{}", ctl.log_text());
-    let text = std::fs::read_to_string(&ctl.telemetry).unwrap();
-    let rows: Vec<_> = text.lines().filter_map(parse_timing).collect();
-    let tail = rows.len().saturating_sub(WAKE_TICKS);
-    let mut wake: Vec<f64> = rows[tail..]
-        .iter()
-        .map(|r| r.woke_ns.saturating_sub(r.scheduled_ns) as f64 / 1e3)
-        .collect();
+    let rt_line = run_line(&ctl);
+    drop(ctl);
+
+    // 2. wake-up latency: loop and cyclictest rounds, alternating.
+    let mut rounds = Vec::new();
+    for round in 0..ROUNDS {
+        let mut wake = loop_round(&sim, prefix);
+        let cyclic = cyclictest(ROUND_TICKS);
+        let r = WakeRound {
+            loop_p50: percentile(&mut wake, 50.0),
+            loop_p99: percentile(&mut wake, 99.0),
+            loop_max: percentile(&mut wake, 100.0),
+            cyclic: cyclic.map(|mut c| (percentile(&mut c, 50.0), percentile(&mut c, 99.0))),
+        };
+        println!("round {round}: {r:?}");
+        rounds.push(r);
+    }
     let violations = sim.stat("violations");
     assert_eq!(violations, 0);
-    let rt_line = ctl
-        .log_text()
-        .lines()
-        .find(|l| l.starts_with("run:"))
-        .unwrap_or("")
-        .to_owned();
-    let cyclic = cyclictest(wake.len());
 
     let mut m = Vec::new();
     let note = format!(
@@ -157,27 +206,41 @@ fn main() {
                 .note("one direct scoop; includes planning on the planner thread"),
         );
     }
-    let n = wake.len();
-    for (name, p) in [("p50", 50.0), ("p99", 99.0)] {
-        let ours = percentile(&mut wake, p);
+    let note = format!(
+        "median over {ROUNDS} alternating rounds of {ROUND_TICKS} ticks (loop) and {ROUND_TICKS} loops (cyclictest -m -t1 -p80 -i2000); ratio = median of the per-round ratios; {rt_line}"
+    );
+    for (name, ours, theirs) in [
+        (
+            "p50",
+            median(rounds.iter().map(|r| r.loop_p50)),
+            rounds
+                .iter()
+                .filter_map(|r| r.cyclic.map(|c| (r.loop_p50, c.0)))
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "p99",
+            median(rounds.iter().map(|r| r.loop_p99)),
+            rounds
+                .iter()
+                .filter_map(|r| r.cyclic.map(|c| (r.loop_p99, c.1)))
+                .collect::<Vec<_>>(),
+        ),
+    ] {
         let mut meas = Measurement::new(format!("loop wake-up latency {name}"), ours, "us");
-        match &cyclic {
-            Some(c) => {
-                let base = percentile(&mut c.clone(), p);
-                println!("wake-up latency {name}: loop {ours:.1} us, cyclictest {base:.1} us");
-                meas = meas.against(base).note(format!(
-                    "{n} ticks of the real loop vs cyclictest -t1 -p80 -i2000 (same run); {rt_line}"
-                ));
-            }
-            None => {
-                println!("wake-up latency {name}: loop {ours:.1} us (no cyclictest)");
-                meas = meas.note("cyclictest unavailable (needs root and rt-tests)");
-            }
+        if theirs.is_empty() {
+            println!("wake-up latency {name}: loop {ours:.1} us (no cyclictest)");
+            meas = meas.note("cyclictest unavailable (needs root and rt-tests)");
+        } else {
+            let base = median(theirs.iter().map(|t| t.1));
+            let ratio = median(theirs.iter().map(|t| t.0 / t.1.max(1e-9)));
+            println!("wake-up latency {name}: loop {ours:.1} us, cyclictest {base:.1} us, median ratio x{ratio:.2}");
+            meas = meas.against_ratio(base, ratio).note(&note);
         }
         m.push(meas);
     }
-    let max = percentile(&mut wake, 100.0);
-    m.push(Measurement::new("loop wake-up latency max", max, "us").note(&rt_line));
+    let max = rounds.iter().map(|r| r.loop_max).fold(0.0, f64::max);
+    m.push(Measurement::new("loop wake-up latency max", max, "us").note(&note));
     println!("{rt_line}");
     let path = write_report("controller_loop", &m).unwrap();
     println!("wrote {}", path.display());

@@ -87,10 +87,22 @@ pub struct ControllerProcess {
 impl ControllerProcess {
     /// Starts the controller against the simulator at `host`, services under `prefix`.
     pub fn start(host: Ipv4Addr, prefix: &str, extra_config: &str) -> ControllerProcess {
+        let telemetry = scratch(prefix).join("telemetry.csv");
+        ControllerProcess::start_with_telemetry(host, prefix, extra_config, &telemetry)
+    }
+
+    /// [`ControllerProcess::start`] with the telemetry CSV at `telemetry` (`/dev/full`: a
+    /// full disk).
+    pub fn start_with_telemetry(
+        host: Ipv4Addr,
+        prefix: &str,
+        extra_config: &str,
+        telemetry: &Path,
+    ) -> ControllerProcess {
         let dir = scratch(prefix);
         let config = write_config(&dir, host, extra_config);
         let log = dir.join("controller.log");
-        let telemetry = dir.join("telemetry.csv");
+        let telemetry = telemetry.to_owned();
         let file = std::fs::File::create(&log).expect("log");
         let child = Command::new(binary("lava-controller"))
             .arg("run")

@@ -6,6 +6,7 @@
 
 pub mod controller;
 pub mod faults;
+pub mod rig;
 pub mod vision;
 
 use std::io::{BufRead, BufReader, Write};

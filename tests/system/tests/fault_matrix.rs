@@ -18,8 +18,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use lava_msg::{ControllerState as S, FaultCode};
-use lava_system_tests::controller::{scratch, ControllerProcess, PublisherProcess, Watch};
+use lava_system_tests::controller::{scratch, ControllerProcess, Watch};
 use lava_system_tests::faults::FaultRow;
+use lava_system_tests::rig::{Rig, DIRECT};
 use lava_system_tests::vision::VisionProcess;
 use lava_system_tests::{binary, SimProcess};
 use std::net::Ipv4Addr;
@@ -30,57 +31,10 @@ use std::time::{Duration, Instant};
 /// One controller at a time: the machine has two cores.
 static SERIAL: Mutex<()> = Mutex::new(());
 
-const DIRECT: u32 = 3;
-
-struct Rig {
-    sim: SimProcess,
-    ctl: ControllerProcess,
-    publisher: PublisherProcess,
-    watch: Watch,
-    prefix: String,
-}
-
-fn rig(last_octet: u8) -> Rig {
-    let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, last_octet), &[]);
-    let prefix = format!("lava-fm-{}-{last_octet}", std::process::id());
-    let mut watch = Watch::new(&prefix);
-    let ctl = ControllerProcess::start(sim.host, &prefix, "");
-    let publisher = PublisherProcess::start(&prefix);
-    assert!(
-        watch.until(Duration::from_secs(30), |s| s.state
-            == S::WaitCommand as u32),
-        "never waited for a command: {watch:?}\n{}",
-        ctl.log_text()
-    );
-    Rig {
-        sim,
-        ctl,
-        publisher,
-        watch,
-        prefix,
-    }
-}
-
-/// Sends a direct scoop and waits until the arm is a second into it.
-fn mid_primitive(r: &mut Rig) {
-    r.publisher.send(DIRECT, [0.03, 0.0, 0.0]);
-    assert!(
-        r.watch
-            .until(Duration::from_secs(10), |st| st.state == S::Execute as u32),
-        "never executed: {:?}",
-        r.watch
-    );
-    std::thread::sleep(Duration::from_secs(1));
-}
-
-fn program_stopped(sim: &SimProcess) -> bool {
-    sim.dashboard("programState").starts_with("STOPPED")
-}
-
 fn signal_to_controller(signal: i32, name: &'static str, octet: u8) {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(octet);
-    mid_primitive(&mut r);
+    let mut r = Rig::start(octet, "");
+    r.mid_primitive();
     let injected = Instant::now();
     assert!(
         r.ctl.signal_and_wait(signal, Duration::from_secs(15)),
@@ -89,7 +43,7 @@ fn signal_to_controller(signal: i32, name: &'static str, octet: u8) {
     );
     let exited = injected.elapsed().as_secs_f64();
     assert!(
-        lava_system_tests::eventually(Duration::from_secs(3), || program_stopped(&r.sim)),
+        lava_system_tests::eventually(Duration::from_secs(3), || r.program_stopped()),
         "the control program still runs: {}",
         r.sim.dashboard("programState")
     );
@@ -123,14 +77,14 @@ fn sigterm_to_the_controller_mid_primitive_stops_cleanly() {
 #[test]
 fn a_controller_restarted_mid_primitive_returns_to_observation_and_waits() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(193);
-    mid_primitive(&mut r);
+    let mut r = Rig::start(193, "");
+    r.mid_primitive();
     let injected = Instant::now();
     r.ctl.crash();
     // The control program's watchdog stops the arm once the servo stream stops.
     assert!(
         lava_system_tests::eventually(Duration::from_secs(5), || r.sim.stat("watchdog_stops") >= 1
-            || program_stopped(&r.sim)),
+            || r.program_stopped()),
         "the arm was not stopped after the controller died"
     );
     let safe = injected.elapsed().as_secs_f64();
@@ -170,8 +124,8 @@ fn a_controller_restarted_mid_primitive_returns_to_observation_and_waits() {
 #[test]
 fn the_program_stopped_from_the_pendant_mid_primitive_is_a_fault() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(194);
-    mid_primitive(&mut r);
+    let mut r = Rig::start(194, "");
+    r.mid_primitive();
     let injected = Instant::now();
     r.sim.dashboard("stop");
     assert!(
@@ -330,7 +284,7 @@ fn a_corrupt_model_is_refused_at_start_with_its_file() {
 
 fn signal_to_vision(signal: i32, name: &'static str, octet: u8) {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(octet);
+    let mut r = Rig::start(octet, "");
     let dir = scratch(&r.prefix);
     let camera = format!("{}/nobody", r.prefix);
     let mut v = VisionProcess::start(
@@ -386,8 +340,8 @@ fn sigterm_to_vision_exits_cleanly_and_the_controller_holds() {
 #[test]
 fn after_a_protective_stop_the_operator_unlocks_restarts_and_the_meal_goes_on() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(198);
-    mid_primitive(&mut r);
+    let mut r = Rig::start(198, "");
+    r.mid_primitive();
     let injected = Instant::now();
     r.sim.dashboard("sim protective stop");
     assert!(
@@ -443,8 +397,8 @@ fn state_stream_fault(
     reaction: &'static str,
 ) {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut r = rig(octet);
-    mid_primitive(&mut r);
+    let mut r = Rig::start(octet, "");
+    r.mid_primitive();
     let injected = Instant::now();
     let reply = r.sim.dashboard(command);
     assert!(!reply.contains("could not understand"), "{reply}");

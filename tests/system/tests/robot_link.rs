@@ -324,3 +324,47 @@ fn a_protocol_v1_controller_is_driven_through_the_fallback() {
     assert!(link.rtde.state().is_operational());
     link.close(Duration::from_secs(2)).unwrap();
 }
+
+#[test]
+fn an_emergency_stopped_robot_is_refused_until_released_powered_and_braked_off() {
+    let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 111), &[]);
+    let cfg = config(sim.host);
+    assert_eq!(
+        sim.dashboard("sim emergency stop"),
+        "Emergency stop pressed"
+    );
+    assert_eq!(
+        sim.dashboard("safetymode"),
+        "Safetymode: ROBOT_EMERGENCY_STOP"
+    );
+    assert_eq!(sim.dashboard("robotmode"), "Robotmode: POWER_OFF");
+    let err = RobotLink::open(&cfg).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            LinkError::RobotNotReady {
+                robot_mode: 3,
+                safety_mode: 7,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().contains("release it"), "{err}");
+    // Unlocking a protective stop or powering on does nothing while the button is pressed.
+    assert!(sim
+        .dashboard("unlock protective stop")
+        .contains("emergency stopped"));
+    assert!(sim.dashboard("power on").starts_with("Failed"));
+    assert_eq!(sim.dashboard("robotmode"), "Robotmode: POWER_OFF");
+    sim.dashboard("sim release emergency stop");
+    let err = RobotLink::open(&cfg).unwrap_err();
+    assert!(err.to_string().contains("power on"), "{err}");
+    assert_eq!(sim.dashboard("power on"), "Powering on");
+    assert_eq!(sim.dashboard("robotmode"), "Robotmode: IDLE");
+    assert_eq!(sim.dashboard("brake release"), "Brake releasing");
+    assert_eq!(sim.dashboard("robotmode"), "Robotmode: RUNNING");
+    let link = RobotLink::open(&cfg).expect("open after the recovery");
+    link.close(Duration::from_secs(2)).unwrap();
+    assert_eq!(sim.stat("emergency_stops"), 1);
+}

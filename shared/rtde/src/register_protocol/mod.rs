@@ -63,6 +63,10 @@ pub mod state {
     pub const READY: i32 = 1;
     /// Done with a one-shot command (until the client writes [`super::cmd::NONE`]).
     pub const DONE: i32 = 2;
+    /// LAVA's program has started and acts on no command until the client writes
+    /// [`super::cmd::NONE`]: a command left in the register by an earlier session (a stop,
+    /// a servoj target) is never carried out.
+    pub const ARMING: i32 = 3;
 }
 
 /// servoj's arguments in `input_double_register_N`.
