@@ -6,7 +6,8 @@
 //! - whole loop ticks ([`LoopTick::tick`]): the RTDE poll and send through the real client
 //!   session against the simulator's server session in memory (its handling of what the
 //!   client writes runs inside the tick and is counted too), the iceoryx2 receive of real
-//!   commands, executor, safety filter and the tick record, over complete feeding cycles.
+//!   commands and of the operator's pause and resume, executor, safety filter and the tick
+//!   record, over complete feeding cycles.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -74,6 +75,7 @@ fn executor_and_safety_filter_allocate_nothing_over_100k_ticks() {
 fn a_whole_loop_tick_allocates_nothing() {
     let mut rig = LoopRig::new("lava-test-noalloc");
     let (mut allocations, mut ticks) = (0u64, 0u64);
+    let mut paused_ticks = 0u64;
     while rig.core.executor.report().scoops < 3 && ticks < 200_000 {
         // The world's side, outside the count: the simulator's period and vision's message.
         let now = rig.vision_and_robot();
@@ -81,6 +83,9 @@ fn a_whole_loop_tick_allocates_nothing() {
         let (_, n) = allocations_during(|| rig.tick(now));
         allocations += n;
         ticks += 1;
+        if rig.core.executor.state() == lava_msg::ControllerState::Paused {
+            paused_ticks += 1;
+        }
     }
     println!("{ticks} whole loop ticks, 3 feeding cycles: {allocations} allocations");
     assert_eq!(
@@ -88,6 +93,7 @@ fn a_whole_loop_tick_allocates_nothing() {
         "{ticks} whole ticks allocated {allocations} times"
     );
     assert_eq!(rig.core.executor.report().scoops, 3, "{ticks} ticks");
+    assert!(paused_ticks > 0, "the operator's pause was never taken");
     assert!(
         !rig.core.filter.is_faulted(),
         "{:?}",

@@ -75,6 +75,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         stop: stop.clone(),
         started: started.clone(),
         command_service: service::scoped(p, service::PRIMITIVE_COMMAND),
+        operator_service: service::scoped(p, service::OPERATOR_COMMAND),
         require_rt: args.require_rt,
     };
     let rt_thread = std::thread::Builder::new()

@@ -12,7 +12,10 @@
 //! - every target is continuous with the previous one: each leg starts where the last ended;
 //! - one command runs at a time: a valid command that arrives while another runs waits in a
 //!   one-command queue (a newer one replaces it); an invalid one is refused at once;
-//! - once the robot is seen not operational the executor stops for good.
+//! - once the robot is seen not operational the executor stops for good;
+//! - paused by the operator ([`Executor::set_paused`]), it finishes the primitive under way,
+//!   returns to the observation pose and starts nothing until resumed (a command that waits
+//!   there is refused as `Paused`: it came from a frame taken before the pause).
 
 use super::handoff::{PlanHandoff, PlanReady, PlanRequest, Slot};
 use super::mode::Mode;
@@ -73,6 +76,7 @@ pub struct Executor {
     last_sequence: u64,
     last_message_ns: Option<u64>,
     report: ExecutorReport,
+    paused: bool,
 }
 
 impl Executor {
@@ -99,12 +103,26 @@ impl Executor {
             last_sequence: 0,
             last_message_ns: None,
             report: ExecutorReport::default(),
+            paused: false,
         }
     }
 
-    /// The current state.
+    /// The current state (`Paused` while paused and holding at the observation pose).
     pub fn state(&self) -> ControllerState {
+        if self.paused && matches!(self.mode, Mode::Wait { .. }) {
+            return ControllerState::Paused;
+        }
         self.mode.state()
+    }
+
+    /// Pauses (after the primitive under way) or resumes the meal.
+    pub fn set_paused(&mut self, paused: bool) {
+        self.paused = paused;
+    }
+
+    /// Whether the operator paused the meal.
+    pub fn paused(&self) -> bool {
+        self.paused
     }
 
     /// The mode (for tests and telemetry).
@@ -214,6 +232,11 @@ impl Executor {
         let Some(cmd) = self.pending else {
             return hold;
         };
+        if self.paused {
+            self.pending = None;
+            self.refuse(cmd.sequence, CommandRefusal::Paused);
+            return hold;
+        }
         if cmd.kind == CommandKind::BowlDone {
             self.pending = None;
             self.report.last_finished = cmd.sequence;

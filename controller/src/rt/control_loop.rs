@@ -17,13 +17,14 @@
 //! advances one period per tick, so the arm slows rather than jumps).
 
 use super::clock;
-use super::loop_tick::LoopTick;
+use super::loop_tick::{CommandPorts, LoopTick};
 use super::ring::{RingProducer, RING_TICKS};
 use super::setup::{self, RtReport, RtSetupError};
 use super::tick::{TickCore, TickRecord};
 use crate::link::{LinkError, RobotLink};
 use iceoryx2::port::update_connections::UpdateConnections;
 use lava_config::ControllerConfig;
+use lava_msg::operator::OperatorCommand;
 use lava_msg::ports::{self, PortOpenError};
 use lava_msg::{FaultCode, PrimitiveCommand};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -79,6 +80,8 @@ pub struct LoopParts {
     pub started: Arc<AtomicBool>,
     /// The command service's name.
     pub command_service: String,
+    /// The operator command service's name.
+    pub operator_service: String,
     /// Fail instead of warning when real-time set-up fails.
     pub require_rt: bool,
 }
@@ -92,12 +95,16 @@ pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStar
         stop,
         started,
         command_service,
+        operator_service,
         require_rt,
     } = parts;
     let (rt, _hold) = setup::apply(&cfg.rt, require_rt)?;
     let node = ports::node()?;
-    let mut commands = ports::subscriber::<PrimitiveCommand>(&node, &command_service)?;
+    let commands = ports::subscriber::<PrimitiveCommand>(&node, &command_service)?;
+    let operator = ports::subscriber::<OperatorCommand>(&node, &operator_service)?;
     let _ = commands.update_connections();
+    let _ = operator.update_connections();
+    let mut commands = CommandPorts { commands, operator };
     let period_ns = ((cfg.servo.period_s * 1e9) as u64).max(1);
     let mut tick = LoopTick::new(&cfg);
     let mut link = RobotLink::open(&cfg).map_err(|source| ControlLoopStartError::Link {

@@ -9,6 +9,9 @@
 //! a controlled stop (`SendStalled`); stalls on `max_stalls` ticks in a row fault the filter
 //! (the robot's own watchdog stops the program by then anyway).
 //!
+//! Operator commands ([`CommandPorts`]): pause and resume go to the executor, stop starts a
+//! controlled stop (`OperatorStop`); each is acted on once, by its sequence number.
+//!
 //! Invariant: a tick allocates nothing, takes no lock, logs nothing, makes no system call
 //! but the RTDE send/recv, the iceoryx2 receive and the clock, and cannot panic.
 
@@ -17,6 +20,7 @@ use super::tick::{TickCore, TickRecord};
 use crate::link::{PollError, RtdeClient, SendError, ServoCommand};
 use crate::safety::SafetyOutput;
 use lava_config::ControllerConfig;
+use lava_msg::operator::{OperatorAction, OperatorCommand};
 use lava_msg::ports::IpcSubscriber;
 use lava_msg::{ControllerStatus, FaultCode, Header, PrimitiveCommand, TickTelemetry};
 use lava_rtde::register_protocol::cmd::SERVO_STOP;
@@ -28,6 +32,35 @@ pub trait CommandSource {
     /// Drains what arrived since the last call and returns the newest real command, or a
     /// heartbeat when only heartbeats came (one must not hide a command that came with it).
     fn newest(&mut self) -> Option<PrimitiveCommand>;
+
+    /// Drains the operator's commands and returns the newest (none by default: a source
+    /// without an operator port).
+    fn newest_operator(&mut self) -> Option<OperatorCommand> {
+        None
+    }
+}
+
+/// The loop's two subscribers: vision's primitive commands and the operator's commands.
+#[derive(Debug)]
+pub struct CommandPorts {
+    /// Primitive commands.
+    pub commands: IpcSubscriber<PrimitiveCommand>,
+    /// Operator commands (pause, resume, stop).
+    pub operator: IpcSubscriber<OperatorCommand>,
+}
+
+impl CommandSource for CommandPorts {
+    fn newest(&mut self) -> Option<PrimitiveCommand> {
+        self.commands.newest()
+    }
+
+    fn newest_operator(&mut self) -> Option<OperatorCommand> {
+        let mut newest = None;
+        while let Ok(Some(sample)) = self.operator.receive() {
+            newest = Some(*sample.payload());
+        }
+        newest
+    }
 }
 
 impl CommandSource for IpcSubscriber<PrimitiveCommand> {
@@ -53,6 +86,7 @@ pub struct LoopTick {
     max_stalls: u32,
     link_down: bool,
     stalls_in_a_row: u32,
+    last_operator: u64,
     status: ControllerStatus,
     /// Ticks run.
     pub ticks: u64,
@@ -77,6 +111,7 @@ impl LoopTick {
             max_stalls: cfg.servo.watchdog_periods.max(1),
             link_down: false,
             stalls_in_a_row: 0,
+            last_operator: 0,
             status: ControllerStatus::default(),
             ticks: 0,
             overruns: 0,
@@ -104,6 +139,9 @@ impl LoopTick {
             self.poll(link)
         };
         let newest = commands.newest();
+        if let Some(op) = commands.newest_operator() {
+            self.operator(core, &op);
+        }
         let state = *link.state();
         let out = core.tick(woke_ns, &state, newest.as_ref(), link_fault);
         if matches!(
@@ -156,6 +194,20 @@ impl LoopTick {
         TickRecord {
             telemetry,
             status: self.status,
+        }
+    }
+
+    /// Acts on an operator command once (by its sequence); an unknown action does nothing.
+    fn operator(&mut self, core: &mut TickCore, op: &OperatorCommand) {
+        if op.header.sequence <= self.last_operator && op.header.sequence != 0 {
+            return;
+        }
+        self.last_operator = op.header.sequence;
+        match OperatorAction::from_wire(op.action) {
+            Some(OperatorAction::Pause) => core.executor.set_paused(true),
+            Some(OperatorAction::Resume) => core.executor.set_paused(false),
+            Some(OperatorAction::Stop) => core.filter.stop_controlled(FaultCode::OperatorStop),
+            None => {}
         }
     }
 

@@ -179,8 +179,9 @@ pub struct LoopRig {
     pub link: lava_controller::link::RtdeClient<lava_sim::memory::MemoryStream>,
     pub core: lava_controller::rt::tick::TickCore,
     pub tick: lava_controller::rt::loop_tick::LoopTick,
-    pub commands: lava_msg::ports::IpcSubscriber<PrimitiveCommand>,
+    pub commands: lava_controller::rt::loop_tick::CommandPorts,
     publisher: lava_msg::ports::IpcPublisher<PrimitiveCommand>,
+    operator: lava_msg::ports::IpcPublisher<lava_msg::operator::OperatorCommand>,
     _node: lava_msg::ports::IpcNode,
     stop: Arc<std::sync::atomic::AtomicBool>,
     planner: Option<std::thread::JoinHandle<()>>,
@@ -207,11 +208,22 @@ impl LoopRig {
             &format!("{name}-{}", std::process::id()),
             service::PRIMITIVE_COMMAND,
         );
+        let operator_service = service::scoped(
+            &format!("{name}-{}", std::process::id()),
+            service::OPERATOR_COMMAND,
+        );
         let node = ports::node().unwrap();
         let commands = ports::subscriber::<PrimitiveCommand>(&node, &service).unwrap();
         let publisher = ports::publisher::<PrimitiveCommand>(&node, &service).unwrap();
+        let operator_in = ports::subscriber(&node, &operator_service).unwrap();
+        let operator = ports::publisher(&node, &operator_service).unwrap();
         // As the control loop does before its first tick: connect the ports.
         commands.update_connections().unwrap();
+        operator_in.update_connections().unwrap();
+        let commands = lava_controller::rt::loop_tick::CommandPorts {
+            commands,
+            operator: operator_in,
+        };
         LoopRig {
             server,
             link,
@@ -219,6 +231,7 @@ impl LoopRig {
             tick: lava_controller::rt::loop_tick::LoopTick::new(&cfg),
             commands,
             publisher,
+            operator,
             _node: node,
             stop,
             planner: Some(planner),
@@ -252,6 +265,25 @@ impl LoopRig {
                 PrimitiveCommand::heartbeat(h(0))
             };
             self.publisher.send_copy(cmd).unwrap();
+        }
+        // The operator pauses and resumes now and then (a pause lasts 200 periods).
+        if self.periods % 1000 == 500 || self.periods % 1000 == 700 {
+            use lava_msg::operator::{OperatorAction, OperatorCommand};
+            let action = if self.periods % 1000 == 500 {
+                OperatorAction::Pause
+            } else {
+                OperatorAction::Resume
+            };
+            let op = OperatorCommand {
+                header: Header {
+                    sequence: self.periods,
+                    capture_ns: now,
+                    publish_ns: now,
+                },
+                action: action as u32,
+                reserved: 0,
+            };
+            self.operator.send_copy(op).unwrap();
         }
         now
     }

@@ -9,6 +9,8 @@
 //! - [`truth`]: [`SimTruth`], the simulator's ground truth of a frame (simulator -> tests and
 //!   evaluation only);
 //! - [`vision_status`]: [`VisionStatus`], what vision is doing (vision -> everyone);
+//! - [`operator`]: the operator's requests, `OperatorCommand` (panel -> controller: pause,
+//!   resume, stop) and `VisionRequest` (panel -> vision);
 //! - [`clock`]: `CLOCK_MONOTONIC` nanoseconds;
 //! - [`validate`]: [`validate_command`] and the typed refusal reasons [`CommandRefusal`];
 //! - [`service`]: the service names;
@@ -24,6 +26,7 @@ pub mod clock;
 pub mod command;
 pub mod frame;
 pub mod header;
+pub mod operator;
 pub mod ports;
 pub mod service;
 pub mod status;

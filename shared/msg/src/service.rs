@@ -4,6 +4,10 @@
 pub const PRIMITIVE_COMMAND: &str = "lava/controller/command";
 /// [`crate::ControllerStatus`] from the controller.
 pub const CONTROLLER_STATUS: &str = "lava/controller/status";
+/// Operator commands (panel -> controller).
+pub const OPERATOR_COMMAND: &str = "lava/controller/operator";
+/// Operator requests to vision (panel -> vision).
+pub const VISION_REQUEST: &str = "lava/vision/request";
 /// [`crate::TickTelemetry`] from the controller, one per tick.
 pub const TICK_TELEMETRY: &str = "lava/controller/telemetry";
 

@@ -31,6 +31,8 @@ pub enum ControllerState {
     Stopping = 10,
     /// Faulted: not streaming, waiting for an operator.
     Faulted = 11,
+    /// Paused by the operator: holding at the observation pose, taking no command.
+    Paused = 12,
 }
 
 impl ControllerState {
@@ -50,6 +52,7 @@ impl ControllerState {
             Done,
             Stopping,
             Faulted,
+            Paused,
         ]
         .into_iter()
         .find(|s| *s as u32 == v)
@@ -80,6 +83,8 @@ pub enum FaultCode {
     SendStalled = 8,
     /// The robot is emergency stopped (the pendant's button or an external input).
     EmergencyStop = 9,
+    /// The operator stopped the arm (controlled stop).
+    OperatorStop = 10,
 }
 
 impl FaultCode {
@@ -97,6 +102,7 @@ impl FaultCode {
             MalformedPackage,
             SendStalled,
             EmergencyStop,
+            OperatorStop,
         ]
         .into_iter()
         .find(|s| *s as u32 == v)

@@ -32,6 +32,9 @@ pub enum CommandRefusal {
     /// Unknown flag bits are set.
     #[error("unknown flag bits are set")]
     UnknownFlags = 8,
+    /// The operator paused the meal: no command is started until it is resumed.
+    #[error("the meal is paused by the operator")]
+    Paused = 9,
 }
 
 impl CommandRefusal {
@@ -47,6 +50,7 @@ impl CommandRefusal {
             PlanFailed,
             BowlOutsideRegion,
             UnknownFlags,
+            Paused,
         ]
         .into_iter()
         .find(|r| *r as u32 == v)

@@ -82,6 +82,24 @@ pub enum VisionError {
     CameraFrozen = 6,
 }
 
+impl VisionError {
+    /// The error for a wire number.
+    pub fn from_wire(v: u32) -> Option<VisionError> {
+        use VisionError::*;
+        [
+            None,
+            BadFrame,
+            Inference,
+            NoBowl,
+            Refused,
+            NoPose,
+            CameraFrozen,
+        ]
+        .into_iter()
+        .find(|e| *e as u32 == v)
+    }
+}
+
 /// Vision's status.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, ZeroCopySend)]
 #[repr(C)]

@@ -1,0 +1,139 @@
+// The operator panel's page: a WebSocket brings the state (JSON) and preview frames (a JSON
+// line, then the JPEG); buttons and keys send the operator's actions to /api/control.
+// The token, when the panel needs one, comes from the address's fragment (#token=...) and
+// stays in memory: no cookie, no storage.
+"use strict";
+
+const token = new URLSearchParams(location.hash.slice(1)).get("token") || "";
+const $ = (id) => document.getElementById(id);
+window.lava = { frames: [], states: 0, last: null, controls: [] };
+
+let tokenRequired = false;
+let pendingFrame = null;
+
+function readOnly() {
+  return tokenRequired && !token;
+}
+
+function renderState(s) {
+  window.lava.states += 1;
+  window.lava.last = s;
+  tokenRequired = !!s.token_required;
+  $("readonly").hidden = !readOnly();
+  for (const b of document.querySelectorAll("button[data-action]")) b.disabled = readOnly();
+  const c = s.controller;
+  $("phase").textContent = c ? c.phase : "no controller";
+  $("phase").dataset.state = c ? c.state : "";
+  $("bites").textContent = c ? String(c.scoops) : "–";
+  $("vision").textContent = s.vision ? s.vision.state.replaceAll("_", " ") : "–";
+  if (s.meal) {
+    const pct = Math.round(100 * s.meal.food_left);
+    $("food").textContent = s.meal.chunks > 0 ? `${pct} % (${s.meal.chunks - s.meal.chunks_eaten} pieces)` : `${pct} %`;
+  }
+  const fault = c && c.fault ? c.fault : (s.vision && s.vision.error ? s.vision.error : "");
+  $("fault").hidden = !fault;
+  $("fault").textContent = fault;
+  const tl = $("timeline");
+  tl.replaceChildren(...(s.timeline || []).slice(-8).map((e) => {
+    const li = document.createElement("li");
+    li.textContent = e.phase;
+    li.title = e.state;
+    return li;
+  }));
+}
+
+function showFrame(blob) {
+  const meta = pendingFrame;
+  pendingFrame = null;
+  const url = URL.createObjectURL(blob);
+  const img = $("live");
+  img.onload = () => {
+    URL.revokeObjectURL(url);
+    if (!meta) return;
+    const latency = meta.age_ms + (Date.now() - meta.sent_wall_ms);
+    window.lava.frames.push({ sequence: meta.sequence, latency_ms: latency });
+    if (window.lava.frames.length > 1000) window.lava.frames.shift();
+    $("latency").textContent = `${Math.round(latency)} ms`;
+  };
+  img.src = url;
+}
+
+function connect() {
+  const ws = new WebSocket(`ws://${location.host}/ws`);
+  ws.binaryType = "blob";
+  ws.onopen = () => { $("link").textContent = "live"; };
+  ws.onclose = () => { $("link").textContent = "reconnecting…"; setTimeout(connect, 1000); };
+  ws.onmessage = (ev) => {
+    if (typeof ev.data !== "string") return showFrame(ev.data);
+    const m = JSON.parse(ev.data);
+    if (m.type === "state") renderState(m);
+    else if (m.type === "frame") pendingFrame = m;
+  };
+}
+
+async function send(action) {
+  const headers = { "Content-Type": "application/json" };
+  if (token) headers["X-Lava-Token"] = token;
+  const r = await fetch("/api/control", { method: "POST", headers, body: JSON.stringify({ action }) });
+  const body = await r.json().catch(() => ({}));
+  window.lava.controls.push({ action, status: r.status, body });
+  $("result").textContent = r.ok ? `Sent: ${action}` : `Refused (${r.status}): ${body.error || ""}`;
+  return r.status;
+}
+window.lava.send = send;
+
+// One switch: in scanning mode the highlight steps through the controls every 1.5 s and the
+// switch (Space or Enter) presses the highlighted one.
+let scanTimer = null;
+let scanIndex = -1;
+function scanTargets() {
+  return [...document.querySelectorAll("nav.controls button")].filter((b) => !b.disabled);
+}
+function setScanning(on) {
+  $("scan").setAttribute("aria-pressed", String(on));
+  clearInterval(scanTimer);
+  for (const b of scanTargets()) b.classList.remove("scanned");
+  scanTimer = null;
+  if (!on) return;
+  scanTimer = setInterval(() => {
+    const t = scanTargets();
+    for (const b of t) b.classList.remove("scanned");
+    scanIndex = (scanIndex + 1) % t.length;
+    t[scanIndex].classList.add("scanned");
+    t[scanIndex].focus();
+  }, 1500);
+}
+
+function pausedOrWaiting() {
+  const c = window.lava.last && window.lava.last.controller;
+  return c && c.state === "paused";
+}
+
+document.addEventListener("click", (ev) => {
+  const b = ev.target.closest("button");
+  if (!b) return;
+  if (b.id === "scan") return setScanning(b.getAttribute("aria-pressed") !== "true");
+  if (b.dataset.action) send(b.dataset.action);
+});
+
+document.addEventListener("keydown", (ev) => {
+  if (scanTimer && (ev.key === " " || ev.key === "Enter")) {
+    ev.preventDefault();
+    const t = scanTargets()[scanIndex];
+    if (t) t.click();
+    return;
+  }
+  // A focused button already answers Space and Enter itself.
+  if (ev.target.tagName === "BUTTON" && (ev.key === " " || ev.key === "Enter")) return;
+  if (ev.key === " ") {
+    ev.preventDefault();
+    if (!readOnly()) send(pausedOrWaiting() ? "resume" : "pause");
+  } else if (ev.key === "Escape") {
+    if (!readOnly()) send("stop");
+  } else if (ev.key === "F2") {
+    ev.preventDefault();
+    setScanning(!scanTimer);
+  }
+});
+
+connect();
