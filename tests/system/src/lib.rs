@@ -4,8 +4,10 @@
 //! Each test picks its own address (127.0.0.N), since the simulator's ports are the real
 //! controller's fixed ones; several simulators then run side by side.
 
+pub mod browser;
 pub mod controller;
 pub mod faults;
+pub mod panel;
 pub mod rig;
 pub mod vision;
 
