@@ -28,7 +28,7 @@ function renderState(s) {
   $("vision").textContent = s.vision ? s.vision.state.replaceAll("_", " ") : "–";
   if (s.meal) {
     const pct = Math.round(100 * s.meal.food_left);
-    $("food").textContent = s.meal.chunks > 0 ? `${pct} % (${s.meal.chunks - s.meal.chunks_eaten} pieces)` : `${pct} %`;
+    $("food").textContent = s.meal.chunks > 0 ? `${pct} % (${s.meal.chunks - s.meal.chunks_eaten} ${s.meal.chunks - s.meal.chunks_eaten === 1 ? "piece" : "pieces"} left)` : `${pct} %`;
   }
   const fault = c && c.fault ? c.fault : (s.vision && s.vision.error ? s.vision.error : "");
   $("fault").hidden = !fault;
@@ -116,6 +116,10 @@ document.addEventListener("click", (ev) => {
   if (b.dataset.action) send(b.dataset.action);
 });
 
+document.addEventListener("keyup", (ev) => {
+  if (ev.key === " ") ev.preventDefault();
+});
+
 document.addEventListener("keydown", (ev) => {
   if (scanTimer && (ev.key === " " || ev.key === "Enter")) {
     ev.preventDefault();
@@ -123,8 +127,8 @@ document.addEventListener("keydown", (ev) => {
     if (t) t.click();
     return;
   }
-  // A focused button already answers Space and Enter itself.
-  if (ev.target.tagName === "BUTTON" && (ev.key === " " || ev.key === "Enter")) return;
+  // Space always pauses or resumes (never "presses" the focused button); Enter presses the
+  // focused button.
   if (ev.key === " ") {
     ev.preventDefault();
     if (!readOnly()) send(pausedOrWaiting() ? "resume" : "pause");
