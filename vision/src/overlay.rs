@@ -180,6 +180,21 @@ pub fn caption(o: &Outcome) -> Vec<String> {
     ]
 }
 
+/// The decision drawn over `rgb`, as RGB bytes (for the operator panel).
+pub fn overlay_rgb(
+    rgb: &[u8],
+    o: &Outcome,
+    view: &CameraView,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+    chunk_height: f32,
+) -> opencv::Result<Vec<u8>> {
+    let bgr = draw_overlay(rgb, o, view, geometry, params, chunk_height)?;
+    let mut out = Mat::default();
+    imgproc::cvt_color_def(&bgr, &mut out, imgproc::COLOR_BGR2RGB)?;
+    Ok(out.data_bytes()?.to_vec())
+}
+
 /// Draws the decision over `rgb` (chunk centroids on the plane `chunk_height` above the
 /// floor) and writes it as a PNG.
 pub fn write_overlay(

@@ -18,6 +18,7 @@ use crate::policy::{
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
+use lava_msg::decision::{PICK_NONE, PICK_NOT_FOUND, PICK_TAKEN};
 use lava_msg::frame::{FRAME_BYTES, FRAME_HEIGHT, FRAME_WIDTH};
 use lava_msg::{Header, PrimitiveCommand};
 use std::time::Instant;
@@ -111,6 +112,8 @@ pub struct Outcome {
     pub scene: Option<Scene>,
     /// Stage times.
     pub times: StageTimes,
+    /// What became of the operator's chosen piece (`lava_msg::decision::PICK_*`).
+    pub pick: u32,
 }
 
 impl Outcome {
@@ -150,6 +153,8 @@ pub struct Pipeline {
     last_bowl: Option<BowlEstimate>,
     nominal_bowl: BowlEstimate,
     deep_since_bowl: u32,
+    /// A point the operator chose in the image, for the next wide decision.
+    pick: Option<[f32; 2]>,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -180,7 +185,15 @@ impl Pipeline {
                 inliers: 0,
             },
             deep_since_bowl: 0,
+            pick: None,
         }
+    }
+
+    /// The operator chose the piece at pixel `px` (or nobody chose, `None`): wide decisions
+    /// target the chunk there, if it is one TargetNet found, until this is called again
+    /// (the live loop clears it once the bite is published).
+    pub fn set_pick(&mut self, px: Option<[f32; 2]>) {
+        self.pick = px;
     }
 
     /// The bowl geometry.
@@ -196,6 +209,25 @@ impl Pipeline {
     /// The policy's parameters.
     pub fn policy(&self) -> &PolicyParams {
         &self.policy
+    }
+
+    /// The decision picture of `outcome` (made on `frame`) as 640 x 480 RGB bytes.
+    pub fn overlay_rgb(
+        &self,
+        frame: &FrameView,
+        outcome: &Outcome,
+    ) -> Result<Vec<u8>, DecideError> {
+        let view = CameraView::new(frame.intrinsics, &frame.camera_pose)
+            .ok_or(DecideError::BadPose(frame.sequence))?;
+        crate::overlay::overlay_rgb(
+            frame.rgb,
+            outcome,
+            &view,
+            &self.geometry,
+            &self.policy,
+            self.scene.chunk_height,
+        )
+        .map_err(|e| DecideError::Overlay(e.to_string()))
     }
 
     /// Writes the decision picture of `outcome` (made on `frame`) to `path`.
@@ -291,6 +323,7 @@ impl Pipeline {
             (None, Some(b)) => b,
             (None, None) => return Err(DecideError::Scene(SceneError::NoBowl)),
         };
+        let mut pick = PICK_NONE;
         let (decision, depth) = if self.kind == PolicyKind::Fts {
             (decide_fts(), None)
         } else if self.kind == PolicyKind::LavaLow {
@@ -313,7 +346,22 @@ impl Pipeline {
             let scene = scene
                 .as_ref()
                 .ok_or(DecideError::Scene(SceneError::NoBowl))?;
-            let decision = decide_wide(scene, &self.geometry, &self.policy);
+            // A pick lasts until the caller clears it (the bite went out); one on no chunk is
+            // reported once and forgotten.
+            let (decision, picked) = match self.pick {
+                Some(px) => match picked_scene(scene, &view, px, self.scene.chunk_height) {
+                    Some(only) => (decide_wide(&only, &self.geometry, &self.policy), PICK_TAKEN),
+                    None => {
+                        self.pick = None;
+                        (
+                            decide_wide(scene, &self.geometry, &self.policy),
+                            PICK_NOT_FOUND,
+                        )
+                    }
+                },
+                None => (decide_wide(scene, &self.geometry, &self.policy), PICK_NONE),
+            };
+            pick = picked;
             times.policy_ms += ms(t);
             (decision, None)
         };
@@ -325,6 +373,7 @@ impl Pipeline {
             detections,
             scene,
             times,
+            pick,
         })
     }
 
@@ -365,6 +414,33 @@ impl Pipeline {
             Err(e) => Err(DecideError::Scene(e)),
         }
     }
+}
+
+/// How far from a chunk's centroid (beyond its extent) a chosen point still picks it, m.
+const PICK_SLACK: f32 = 0.01;
+
+/// `scene` with only the chunk under pixel `px` (on the plane `chunk_height` above the
+/// floor), or `None` when the point is on no chunk.
+fn picked_scene(
+    scene: &Scene,
+    view: &CameraView,
+    px: [f32; 2],
+    chunk_height: f32,
+) -> Option<Scene> {
+    let base = view.pixel_to_plane(px, scene.bowl.z + chunk_height)?;
+    let at = scene.bowl.to_bowl(base);
+    let chunk = scene
+        .food
+        .iter()
+        .filter(|f| f.class == ObservedClass::Chunk)
+        .map(|f| (f, (f.centroid - at).length()))
+        .filter(|(f, d)| *d <= f.extent + PICK_SLACK)
+        .min_by(|a, b| a.1.total_cmp(&b.1))?
+        .0;
+    Some(Scene {
+        food: vec![*chunk],
+        ..scene.clone()
+    })
 }
 
 fn check_frame(frame: &FrameView) -> Result<Image, DecideError> {

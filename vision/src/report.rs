@@ -25,6 +25,11 @@ pub fn decision_json(
         Action::DirectScoop { depth } => json!({"depth": depth}),
         Action::FixedScoop | Action::BowlDone => json!({}),
     };
+    let pick_name = |p: u32| match p {
+        lava_msg::decision::PICK_TAKEN => "taken",
+        lava_msg::decision::PICK_NOT_FOUND => "not_found",
+        _ => "none",
+    };
     let target = d.target.map(|t| {
         json!({
             "class": format!("{:?}", t.class).to_lowercase(),
@@ -51,6 +56,7 @@ pub fn decision_json(
         "depth_h": o.depth.map(|e| e.h_m),
         "instances": o.detections.len(),
         "food": o.scene.as_ref().map(|s| s.food.len()),
+        "pick": pick_name(o.pick),
         "times_ms": o.times,
     })
 }

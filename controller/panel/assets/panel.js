@@ -33,6 +33,14 @@ function renderState(s) {
   const fault = c && c.fault ? c.fault : (s.vision && s.vision.error ? s.vision.error : "");
   $("fault").hidden = !fault;
   $("fault").textContent = fault;
+  const d = s.decision;
+  $("ask").setAttribute("aria-pressed", String(!!s.ask));
+  const awaiting = !!(d && d.status === "awaiting_approval" && s.ask);
+  $("approve").hidden = !awaiting;
+  if (d) {
+    const pick = d.pick === "taken" ? " (the piece you chose)" : d.pick === "not_found" ? " (the point you chose is on no piece vision found)" : "";
+    $("decision-text").textContent = `${awaiting ? "Proposed" : "Decided"}: ${d.primitive}${pick}`;
+  }
   const tl = $("timeline");
   tl.replaceChildren(...(s.timeline || []).slice(-8).map((e) => {
     const li = document.createElement("li");
@@ -46,6 +54,13 @@ function showFrame(blob) {
   const meta = pendingFrame;
   pendingFrame = null;
   const url = URL.createObjectURL(blob);
+  if (meta && meta.type === "decision") {
+    const d = $("decision");
+    d.onload = () => URL.revokeObjectURL(url);
+    d.src = url;
+    window.lava.decisions = (window.lava.decisions || 0) + 1;
+    return;
+  }
   const img = $("live");
   img.onload = () => {
     URL.revokeObjectURL(url);
@@ -67,14 +82,15 @@ function connect() {
     if (typeof ev.data !== "string") return showFrame(ev.data);
     const m = JSON.parse(ev.data);
     if (m.type === "state") renderState(m);
-    else if (m.type === "frame") pendingFrame = m;
+    else if (m.type === "frame" || m.type === "decision") pendingFrame = m;
   };
 }
 
-async function send(action) {
+async function send(action, extra) {
   const headers = { "Content-Type": "application/json" };
   if (token) headers["X-Lava-Token"] = token;
-  const r = await fetch("/api/control", { method: "POST", headers, body: JSON.stringify({ action }) });
+  const request = JSON.stringify(Object.assign({ action }, extra || {}));
+  const r = await fetch("/api/control", { method: "POST", headers, body: request });
   const body = await r.json().catch(() => ({}));
   window.lava.controls.push({ action, status: r.status, body });
   $("result").textContent = r.ok ? `Sent: ${action}` : `Refused (${r.status}): ${body.error || ""}`;
@@ -113,7 +129,23 @@ document.addEventListener("click", (ev) => {
   const b = ev.target.closest("button");
   if (!b) return;
   if (b.id === "scan") return setScanning(b.getAttribute("aria-pressed") !== "true");
+  if (b.id === "ask") return send(b.getAttribute("aria-pressed") === "true" ? "autonomous" : "ask");
+  if (b.id === "approve") return approve();
   if (b.dataset.action) send(b.dataset.action);
+});
+
+function approve() {
+  const d = window.lava.last && window.lava.last.decision;
+  if (d && d.status === "awaiting_approval" && !readOnly()) send("approve", { proposal: d.id });
+}
+
+// Tapping the live image chooses the piece there (pixels of the 640 x 480 frame).
+$("live").addEventListener("click", (ev) => {
+  if (readOnly()) return;
+  const img = ev.currentTarget;
+  const u = (ev.offsetX / img.clientWidth) * 640;
+  const v = (ev.offsetY / img.clientHeight) * 480;
+  send("pick", { u, v });
 });
 
 document.addEventListener("keyup", (ev) => {
@@ -127,11 +159,17 @@ document.addEventListener("keydown", (ev) => {
     if (t) t.click();
     return;
   }
-  // Space always pauses or resumes (never "presses" the focused button); Enter presses the
-  // focused button.
+  // Space always pauses or resumes (never "presses" the focused button); Enter approves
+  // a proposed bite, else presses the focused button.
   if (ev.key === " ") {
     ev.preventDefault();
     if (!readOnly()) send(pausedOrWaiting() ? "resume" : "pause");
+  } else if (ev.key === "Enter" && !$("approve").hidden) {
+    // Enter approves a proposed bite wherever the focus is.
+    ev.preventDefault();
+    approve();
+  } else if (ev.key === "a" || ev.key === "A") {
+    if (!readOnly()) $("ask").click();
   } else if (ev.key === "Escape") {
     if (!readOnly()) send("stop");
   } else if (ev.key === "F2") {

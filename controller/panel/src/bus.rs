@@ -9,8 +9,8 @@
 //! be anything but an [`OperatorAction`] the web side named.
 
 use crate::jpeg::encode_preview;
-use crate::view::{ControllerView, MealView, Snapshot, VisionView};
-use lava_msg::operator::{OperatorAction, OperatorCommand};
+use crate::view::{ControllerView, DecisionView, MealView, Snapshot, VisionView};
+use lava_msg::operator::{BiteMode, OperatorAction, OperatorCommand, VisionRequest};
 use lava_msg::{clock, ports, service, ControllerStatus, Header, SimTruth, VisionStatus};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender};
@@ -28,6 +28,19 @@ pub struct Preview {
     pub capture_ns: u64,
 }
 
+/// What the web side asks the bus to publish.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BusRequest {
+    /// To the controller.
+    Operator(OperatorAction),
+    /// To vision: ask before each bite (true) or not.
+    Ask(bool),
+    /// To vision: approve this proposal.
+    Approve(u64),
+    /// To vision: the piece at this pixel of the 640 x 480 frame is the next target.
+    Pick([f32; 2]),
+}
+
 /// What the web side reads.
 #[derive(Debug, Default)]
 pub struct Latest {
@@ -35,6 +48,8 @@ pub struct Latest {
     pub snapshot: Snapshot,
     /// The newest preview frame.
     pub preview: Option<Preview>,
+    /// The newest decision picture (sequence = its proposal id).
+    pub decision: Option<Preview>,
     /// Operator commands published.
     pub commands_sent: u64,
 }
@@ -58,7 +73,7 @@ pub struct Bus {
     /// Shared newest state.
     pub latest: Arc<Mutex<Latest>>,
     /// Requests to publish.
-    pub requests: Sender<OperatorAction>,
+    pub requests: Sender<BusRequest>,
     /// The thread.
     pub thread: std::thread::JoinHandle<Result<(), ports::PortOpenError>>,
 }
@@ -81,7 +96,7 @@ pub fn spawn(cfg: BusConfig, stop: Arc<AtomicBool>) -> std::io::Result<Bus> {
 fn run(
     cfg: &BusConfig,
     latest: &Mutex<Latest>,
-    requests: &Receiver<OperatorAction>,
+    requests: &Receiver<BusRequest>,
     stop: &AtomicBool,
 ) -> Result<(), ports::PortOpenError> {
     let p = &cfg.service_prefix;
@@ -96,6 +111,11 @@ fn run(
     let truths = ports::subscriber::<SimTruth>(&node, &cfg.truth_service)?;
     let operator =
         ports::publisher::<OperatorCommand>(&node, &service::scoped(p, service::OPERATOR_COMMAND))?;
+    let decisions =
+        ports::decision_subscriber(&node, &service::scoped(p, service::DECISION_PICTURE))?;
+    let to_vision =
+        ports::publisher::<VisionRequest>(&node, &service::scoped(p, service::VISION_REQUEST))?;
+    let mut intent = VisionRequest::default();
     let every = Duration::from_secs_f64(1.0 / cfg.preview_fps.clamp(0.5, 30.0));
     let mut last_preview: Option<Instant> = None;
     let mut sequence = 0u64;
@@ -132,26 +152,77 @@ fn run(
         while let Ok(Some(t)) = truths.receive() {
             lock(latest).snapshot.meal = Some(MealView::from(t.payload()));
         }
-        while let Ok(action) = requests.try_recv() {
+        while let Ok(Some(d)) = decisions.receive() {
+            let meta = d.payload().meta();
+            match encode_preview(&d.payload().rgb) {
+                Ok(jpeg) => {
+                    let mut l = lock(latest);
+                    l.snapshot.decision = Some(DecisionView::from(&meta));
+                    l.decision = Some(Preview {
+                        jpeg: Arc::new(jpeg),
+                        sequence: meta.header.sequence * 4 + u64::from(meta.status),
+                        capture_ns: meta.header.capture_ns,
+                    });
+                }
+                Err(e) => tracing::warn!("decision picture not encoded: {e}"),
+            }
+        }
+        while let Ok(request) = requests.try_recv() {
             sequence += 1;
             let now = clock::now_ns();
-            let cmd = OperatorCommand {
-                header: Header {
-                    sequence,
-                    capture_ns: now,
-                    publish_ns: now,
-                },
-                action: action as u32,
-                reserved: 0,
+            let header = Header {
+                sequence,
+                capture_ns: now,
+                publish_ns: now,
             };
-            match operator.send_copy(cmd) {
-                Ok(_) => lock(latest).commands_sent += 1,
-                Err(e) => tracing::warn!("operator command not sent: {e:?}"),
+            let sent = match request {
+                BusRequest::Operator(action) => operator
+                    .send_copy(OperatorCommand {
+                        header,
+                        action: action as u32,
+                        reserved: 0,
+                    })
+                    .map(|_| ())
+                    .map_err(|e| format!("{e:?}")),
+                other => {
+                    apply(&mut intent, other, sequence);
+                    lock(latest).snapshot.ask = intent.mode == BiteMode::AskBeforeEachBite as u32;
+                    intent.header = header;
+                    to_vision
+                        .send_copy(intent)
+                        .map(|_| ())
+                        .map_err(|e| format!("{e:?}"))
+                }
+            };
+            match sent {
+                Ok(()) => lock(latest).commands_sent += 1,
+                Err(e) => tracing::warn!("operator request not sent: {e}"),
             }
         }
         std::thread::sleep(Duration::from_millis(5));
     }
     Ok(())
+}
+
+/// Folds a request to vision into the whole intent that travels in every message.
+fn apply(intent: &mut VisionRequest, request: BusRequest, sequence: u64) {
+    match request {
+        BusRequest::Ask(on) => {
+            intent.mode = if on {
+                BiteMode::AskBeforeEachBite
+            } else {
+                BiteMode::Autonomous
+            } as u32;
+        }
+        BusRequest::Approve(id) => intent.approve = intent.approve.max(id),
+        BusRequest::Pick([u, v]) => {
+            intent.has_pick = 1;
+            intent.pick_sequence = sequence;
+            intent.pick_u = u;
+            intent.pick_v = v;
+        }
+        BusRequest::Operator(_) => {}
+    }
 }
 
 /// The shared state, even if a web task panicked while holding it.

@@ -71,6 +71,53 @@ pub struct MealView {
     pub chunks_eaten: u32,
 }
 
+/// Vision's newest decision as the page shows it (its picture travels separately).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct DecisionView {
+    /// The proposal's id (what an approval names).
+    pub id: u64,
+    /// `published` or `awaiting_approval`.
+    pub status: &'static str,
+    /// The primitive's name.
+    pub primitive: &'static str,
+    /// Its parameters.
+    pub params: [f64; 3],
+    /// The operator's chosen piece: `none`, `taken` or `not_found`.
+    pub pick: &'static str,
+    /// Frame capture -> decision, ms.
+    pub latency_ms: f64,
+}
+
+impl From<&lava_msg::decision::DecisionMeta> for DecisionView {
+    fn from(m: &lava_msg::decision::DecisionMeta) -> Self {
+        use lava_msg::decision::{PICK_NOT_FOUND, PICK_TAKEN, STATUS_AWAITING_APPROVAL};
+        use lava_msg::CommandKind;
+        DecisionView {
+            id: m.header.sequence,
+            status: if m.status == STATUS_AWAITING_APPROVAL {
+                "awaiting_approval"
+            } else {
+                "published"
+            },
+            primitive: match CommandKind::from_wire(m.kind) {
+                Some(CommandKind::WallGuidedScoop) => "wall-guided scoop",
+                Some(CommandKind::Align) => "align",
+                Some(CommandKind::DirectScoop) => "direct scoop",
+                Some(CommandKind::BowlDone) => "bowl done",
+                Some(CommandKind::FixedScoop) => "fixed scoop",
+                None => "unknown",
+            },
+            params: m.params,
+            pick: match m.pick {
+                PICK_TAKEN => "taken",
+                PICK_NOT_FOUND => "not_found",
+                _ => "none",
+            },
+            latency_ms: m.latency_ns as f64 / 1e6,
+        }
+    }
+}
+
 /// Everything the page shows besides the image.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Snapshot {
@@ -82,6 +129,10 @@ pub struct Snapshot {
     pub vision: Option<VisionView>,
     /// The meal's tally, where there is one.
     pub meal: Option<MealView>,
+    /// Vision's newest decision.
+    pub decision: Option<DecisionView>,
+    /// "Ask before each bite" is on.
+    pub ask: bool,
 }
 
 impl Snapshot {

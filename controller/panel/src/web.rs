@@ -12,7 +12,7 @@
 //! - control requests are rate-limited ([`CONTROL_PER_SECOND`]);
 //! - the only thing a request can cause is one of the [`OperatorAction`]s.
 
-use crate::bus::{lock, Latest};
+use crate::bus::{lock, BusRequest, Latest};
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
 use axum::extract::State;
 use axum::http::{header, HeaderMap, StatusCode};
@@ -39,7 +39,7 @@ pub struct AppState {
     /// The bus thread's newest state.
     pub latest: Arc<Mutex<Latest>>,
     /// Requests to the bus thread.
-    pub requests: Mutex<Sender<OperatorAction>>,
+    pub requests: Mutex<Sender<BusRequest>>,
     /// The token control requests need, if any.
     pub token: Option<String>,
     /// The rate limiter: (last refill, tokens left).
@@ -96,8 +96,33 @@ async fn state_json(State(s): State<Arc<AppState>>) -> Response {
 /// A control request's body.
 #[derive(Debug, Deserialize)]
 pub struct ControlRequest {
-    /// `pause`, `resume` or `stop`.
+    /// `pause`, `resume`, `stop`, `ask`, `autonomous`, `approve` (with `proposal`) or `pick`
+    /// (with `u`, `v`: a pixel of the 640 x 480 frame).
     pub action: String,
+    /// The proposal an `approve` names.
+    pub proposal: Option<u64>,
+    /// The chosen pixel of a `pick`.
+    pub u: Option<f32>,
+    /// See `u`.
+    pub v: Option<f32>,
+}
+
+/// The request a control body names, if it is a valid one.
+fn bus_request(req: &ControlRequest) -> Option<BusRequest> {
+    if let Some(a) = OperatorAction::from_name(&req.action) {
+        return Some(BusRequest::Operator(a));
+    }
+    let in_frame = |u: f32, v: f32| {
+        (0.0..lava_msg::frame::FRAME_WIDTH as f32).contains(&u)
+            && (0.0..lava_msg::frame::FRAME_HEIGHT as f32).contains(&v)
+    };
+    match (req.action.as_str(), req.proposal, req.u, req.v) {
+        ("ask", ..) => Some(BusRequest::Ask(true)),
+        ("autonomous", ..) => Some(BusRequest::Ask(false)),
+        ("approve", Some(id), ..) if id > 0 => Some(BusRequest::Approve(id)),
+        ("pick", _, Some(u), Some(v)) if in_frame(u, v) => Some(BusRequest::Pick([u, v])),
+        _ => None,
+    }
 }
 
 fn refusal(code: StatusCode, why: &str) -> Response {
@@ -162,14 +187,14 @@ async fn control(
     if !take_from_bucket(&s) {
         return refusal(StatusCode::TOO_MANY_REQUESTS, "too many control requests");
     }
-    let Some(action) = OperatorAction::from_name(&req.action) else {
-        return refusal(StatusCode::BAD_REQUEST, "unknown action");
+    let Some(request) = bus_request(&req) else {
+        return refusal(StatusCode::BAD_REQUEST, "unknown action or bad arguments");
     };
     let sent = s
         .requests
         .lock()
         .unwrap_or_else(|e| e.into_inner())
-        .send(action);
+        .send(request);
     if sent.is_err() {
         return refusal(
             StatusCode::SERVICE_UNAVAILABLE,
@@ -194,6 +219,7 @@ fn wall_ms() -> f64 {
 async fn push(mut socket: WebSocket, s: Arc<AppState>) {
     let mut tick = tokio::time::interval(Duration::from_millis(40));
     let mut sent_frame = 0u64;
+    let mut sent_decision = 0u64;
     let mut n = 0u64;
     loop {
         tick.tick().await;
@@ -206,29 +232,39 @@ async fn push(mut socket: WebSocket, s: Arc<AppState>) {
         {
             return;
         }
-        let preview = lock(&s.latest).preview.clone();
-        let Some(p) = preview.filter(|p| p.sequence != sent_frame) else {
-            continue;
+        let (preview, decision) = {
+            let l = lock(&s.latest);
+            (l.preview.clone(), l.decision.clone())
         };
-        sent_frame = p.sequence;
-        let meta = serde_json::json!({
-            "type": "frame",
-            "sequence": p.sequence,
-            "age_ms": clock::now_ns().saturating_sub(p.capture_ns) as f64 / 1e6,
-            "sent_wall_ms": wall_ms(),
-        });
-        if socket
-            .send(Message::Text(meta.to_string().into()))
-            .await
-            .is_err()
-            || socket
-                .send(Message::Binary(p.jpeg.to_vec().into()))
-                .await
-                .is_err()
-        {
-            return;
+        if let Some(p) = preview.filter(|p| p.sequence != sent_frame) {
+            sent_frame = p.sequence;
+            if send_picture(&mut socket, "frame", &p).await.is_err() {
+                return;
+            }
+        }
+        if let Some(d) = decision.filter(|d| d.sequence != sent_decision) {
+            sent_decision = d.sequence;
+            if send_picture(&mut socket, "decision", &d).await.is_err() {
+                return;
+            }
         }
     }
+}
+
+/// A picture: a JSON line saying what it is, then the JPEG.
+async fn send_picture(
+    socket: &mut WebSocket,
+    kind: &str,
+    p: &crate::bus::Preview,
+) -> Result<(), axum::Error> {
+    let meta = serde_json::json!({
+        "type": kind,
+        "sequence": p.sequence,
+        "age_ms": clock::now_ns().saturating_sub(p.capture_ns) as f64 / 1e6,
+        "sent_wall_ms": wall_ms(),
+    });
+    socket.send(Message::Text(meta.to_string().into())).await?;
+    socket.send(Message::Binary(p.jpeg.to_vec().into())).await
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 //! - [`truth`]: [`SimTruth`], the simulator's ground truth of a frame (simulator -> tests and
 //!   evaluation only);
 //! - [`vision_status`]: [`VisionStatus`], what vision is doing (vision -> everyone);
+//! - [`decision`]: `DecisionPicture`, a decision drawn over its frame (vision -> panel);
 //! - [`operator`]: the operator's requests, `OperatorCommand` (panel -> controller: pause,
 //!   resume, stop) and `VisionRequest` (panel -> vision);
 //! - [`clock`]: `CLOCK_MONOTONIC` nanoseconds;
@@ -24,6 +25,7 @@
 
 pub mod clock;
 pub mod command;
+pub mod decision;
 pub mod frame;
 pub mod header;
 pub mod operator;

@@ -99,6 +99,25 @@ pub const FRAME_SUBSCRIBERS: usize = 4;
 /// Publishers a frame service admits (the camera, or the simulator, plus a restarted one).
 pub const FRAME_PUBLISHERS: usize = 2;
 
+fn image_service<T: Debug + ZeroCopySend + 'static>(
+    node: &IpcNode,
+    name: &str,
+) -> Result<
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>,
+    PortOpenError,
+> {
+    let service_name = ServiceName::new(name).map_err(|e| err("service name", name, e))?;
+    node.service_builder(&service_name)
+        .publish_subscribe::<T>()
+        .subscriber_max_buffer_size(FRAME_BUFFER)
+        .history_size(0)
+        .enable_safe_overflow(true)
+        .max_publishers(FRAME_PUBLISHERS)
+        .max_subscribers(FRAME_SUBSCRIBERS)
+        .open_or_create()
+        .map_err(|e| err("open or create service", name, e))
+}
+
 fn frame_service(
     node: &IpcNode,
     name: &str,
@@ -110,16 +129,31 @@ fn frame_service(
     >,
     PortOpenError,
 > {
-    let service_name = ServiceName::new(name).map_err(|e| err("service name", name, e))?;
-    node.service_builder(&service_name)
-        .publish_subscribe::<crate::CameraFrame>()
-        .subscriber_max_buffer_size(FRAME_BUFFER)
-        .history_size(0)
-        .enable_safe_overflow(true)
-        .max_publishers(FRAME_PUBLISHERS)
-        .max_subscribers(FRAME_SUBSCRIBERS)
-        .open_or_create()
-        .map_err(|e| err("open or create service", name, e))
+    image_service::<crate::CameraFrame>(node, name)
+}
+
+/// A decision-picture publisher on service `name` (image settings: one loan at a time).
+pub fn decision_publisher(
+    node: &IpcNode,
+    name: &str,
+) -> Result<IpcPublisher<crate::decision::DecisionPicture>, PortOpenError> {
+    image_service(node, name)?
+        .publisher_builder()
+        .max_loaned_samples(1)
+        .create()
+        .map_err(|e| err("publisher", name, e))
+}
+
+/// A decision-picture subscriber on service `name`.
+pub fn decision_subscriber(
+    node: &IpcNode,
+    name: &str,
+) -> Result<IpcSubscriber<crate::decision::DecisionPicture>, PortOpenError> {
+    image_service(node, name)?
+        .subscriber_builder()
+        .buffer_size(FRAME_BUFFER)
+        .create()
+        .map_err(|e| err("subscriber", name, e))
 }
 
 /// A camera-frame publisher on service `name` (one loan at a time: each frame is written in

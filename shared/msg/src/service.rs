@@ -6,6 +6,8 @@ pub const PRIMITIVE_COMMAND: &str = "lava/controller/command";
 pub const CONTROLLER_STATUS: &str = "lava/controller/status";
 /// Operator commands (panel -> controller).
 pub const OPERATOR_COMMAND: &str = "lava/controller/operator";
+/// Vision's decisions drawn over their frames (vision -> panel).
+pub const DECISION_PICTURE: &str = "lava/vision/decision";
 /// Operator requests to vision (panel -> vision).
 pub const VISION_REQUEST: &str = "lava/vision/request";
 /// [`crate::TickTelemetry`] from the controller, one per tick.

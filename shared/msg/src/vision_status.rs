@@ -27,6 +27,8 @@ pub enum VisionState {
     ControllerFaulted = 6,
     /// The bowl is done.
     BowlDone = 7,
+    /// "Ask before each bite": a proposed bite waits for the operator's approval.
+    AwaitingApproval = 8,
 }
 
 impl VisionState {
@@ -42,6 +44,7 @@ impl VisionState {
             ControllerLost,
             ControllerFaulted,
             BowlDone,
+            AwaitingApproval,
         ]
         .into_iter()
         .find(|s| *s as u32 == v)
@@ -58,6 +61,7 @@ impl VisionState {
             VisionState::ControllerLost => "controller_lost",
             VisionState::ControllerFaulted => "controller_faulted",
             VisionState::BowlDone => "bowl_done",
+            VisionState::AwaitingApproval => "awaiting_approval",
         }
     }
 }

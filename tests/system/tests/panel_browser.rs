@@ -1,25 +1,33 @@
-//! The operator panel in headless Chromium against a real meal: `lava-sim` (tofu-3, camera
+//! The operator panel in headless Chromium against a real meal: `lava-sim` (tofu-4, camera
 //! and truth over iceoryx2), `lava-controller run`, `lava-vision run` and `lava-panel`.
 //!
 //! The page loads and shows live frames and the controller's state; the Pause button (a
 //! real mouse click) makes the controller finish its primitive and hold at the observation
-//! pose, and vision starts nothing while paused; Space resumes; Escape stops the arm (a
+//! pose, and vision starts nothing while paused; tapping a chunk in the live image and
+//! switching to "ask before each bite": vision proposes that chunk and the controller gets
+//! nothing until Enter approves it; Space resumes; Escape stops the arm (a
 //! controlled stop, fault OperatorStop shown in words) with 0 limit violations counted by
 //! the simulator. Screenshots go to `controller/panel/screenshots/`. The frame capture ->
 //! drawn-on-the-page latency measured in the page is printed and, under `scripts/bench`
 //! (`$LAVA_BENCH_DIR`), written as `panel.json`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use lava_msg::ports;
+use lava_msg::truth::REGION_BOWL;
 use lava_msg::{ControllerState as S, FaultCode};
 use lava_system_tests::browser::Browser;
 use lava_system_tests::controller::{scratch, ControllerProcess, Watch};
 use lava_system_tests::panel::PanelProcess;
-use lava_system_tests::vision::VisionProcess;
+use lava_system_tests::vision::{TruthWatch, VisionProcess};
 use lava_system_tests::SimProcess;
 use lava_testkit::bench::{percentile, write_report, Measurement};
 use std::net::Ipv4Addr;
 use std::path::PathBuf;
 use std::time::Duration;
+
+fn truth_service_name(prefix: &str) -> String {
+    format!("{prefix}/truth")
+}
 
 fn screenshots() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../controller/panel/screenshots");
@@ -31,19 +39,59 @@ fn screenshots() -> PathBuf {
 fn click(b: &mut Browser, id: &str) {
     let rect = b
         .evaluate(&format!(
-            "(() => {{ const r = document.getElementById('{id}').getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; }})()"
+            "(() => {{ const e = document.getElementById('{id}'); e.scrollIntoView({{block: 'center'}}); const r = e.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; }})()"
         ))
         .unwrap();
     let (x, y) = (rect[0].as_f64().unwrap(), rect[1].as_f64().unwrap());
     b.click(x, y).unwrap();
 }
 
-fn page_state(b: &mut Browser) -> String {
-    b.evaluate("document.getElementById('phase').dataset.state || ''")
+/// A chunk in the bowl (the most visible one): its pixel in the camera image and its centre
+/// in the base frame, from a camera frame's pose and the simulator's truth for that frame.
+fn chunk_in_view(camera: &str, truth: &mut TruthWatch) -> ([f64; 2], [f64; 3]) {
+    let node = ports::node().unwrap();
+    let frames = ports::frame_subscriber(&node, camera).unwrap();
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    while std::time::Instant::now() < deadline {
+        truth.poll();
+        while let Ok(Some(f)) = frames.receive() {
+            let f = f.payload();
+            let Some(t) = truth.by_capture.get(&f.header.capture_ns) else {
+                continue;
+            };
+            let n = (t.chunk_count as usize).min(t.chunk_region.len());
+            let Some(i) = (0..n)
+                .filter(|&i| t.chunk_region[i] == REGION_BOWL && t.chunk_px[i] > 50)
+                .max_by_key(|&i| t.chunk_px[i])
+            else {
+                continue;
+            };
+            let c = t.chunk_centre[i];
+            let m = &f.camera_pose;
+            let d = [c[0] - m[3], c[1] - m[7], c[2] - m[11]];
+            // camera = R^T (p - t), R row-major in the pose's upper-left 3 x 3.
+            let cam: Vec<f64> = (0..3)
+                .map(|j| m[j] * d[0] + m[4 + j] * d[1] + m[8 + j] * d[2])
+                .collect();
+            let [fx, fy, cx, cy] = f.intrinsics;
+            return ([fx * cam[0] / cam[2] + cx, fy * cam[1] / cam[2] + cy], c);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    panic!("no frame with a chunk in the bowl");
+}
+
+/// `centre` (base frame) in the frame of the bowl at `bowl` (x, y, z, yaw).
+fn in_bowl_frame(centre: [f64; 3], bowl: &serde_json::Value) -> [f64; 2] {
+    let b: Vec<f64> = bowl
+        .as_array()
         .unwrap()
-        .as_str()
-        .unwrap_or("")
-        .to_owned()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let (dx, dy) = (centre[0] - b[0], centre[1] - b[1]);
+    let (s, c) = b[3].sin_cos();
+    [c * dx + s * dy, -s * dx + c * dy]
 }
 
 const MOVING: [u32; 5] = [
@@ -59,22 +107,23 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
     let prefix = format!("lava-test-{}-panel", std::process::id());
     let dir = scratch(&prefix);
     let camera = format!("{prefix}/camera");
-    let truth = format!("{prefix}/truth");
+    let truth_name = truth_service_name(&prefix);
     let host = Ipv4Addr::new(127, 0, 0, 208);
     let sim = SimProcess::start_with_world(
         host,
         &[
             "--setup",
-            "tofu-3",
+            "tofu-4",
             "--seed",
             "11",
             "--camera-service",
             &camera,
             "--truth-service",
-            &truth,
+            &truth_name,
         ],
     );
     let mut watch = Watch::new(&prefix);
+    let mut truth = TruthWatch::new(&truth_service_name(&prefix));
     let controller = ControllerProcess::start(host, &prefix, "");
     let vision = VisionProcess::start(
         &dir,
@@ -95,7 +144,7 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
         "--camera-service",
         &camera,
         "--truth-service",
-        &truth,
+        &truth_name,
     ])
     .unwrap();
     let mut b = Browser::launch().unwrap();
@@ -113,6 +162,7 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
     );
     let shots = screenshots();
     b.screenshot_png(&shots.join("panel-live.png")).unwrap();
+    let (cpu0, wall0) = (panel.cpu_seconds().unwrap(), std::time::Instant::now());
 
     // Pause while the arm is busy with a bite.
     assert!(
@@ -152,12 +202,62 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
     );
     b.screenshot_png(&shots.join("panel-paused.png")).unwrap();
 
-    // Space resumes; once the arm moves again, Escape stops it.
+    // Choose a chunk by tapping it, ask before each bite, resume: vision proposes that chunk
+    // and nothing moves until Enter approves it.
+    let (px, centre) = chunk_in_view(&camera, &mut truth);
+    let at = b
+        .evaluate(&format!(
+            "(() => {{ const e = document.getElementById('live'); e.scrollIntoView({{block: 'center'}}); const r = e.getBoundingClientRect(); return [r.x + {} * r.width / 640, r.y + {} * r.height / 480]; }})()",
+            px[0], px[1]
+        ))
+        .unwrap();
+    b.click(at[0].as_f64().unwrap(), at[1].as_f64().unwrap())
+        .unwrap();
+    b.key("a").unwrap();
+    assert!(b
+        .wait_for("window.lava.last.ask === true", Duration::from_secs(5))
+        .unwrap());
     b.key(" ").unwrap();
     assert!(
-        watch.until(Duration::from_secs(120), |s| MOVING.contains(&s.state)),
-        "did not resume: {watch:?}"
+        b.wait_for(
+            "!!(window.lava.last.decision && window.lava.last.decision.status === 'awaiting_approval' && !document.getElementById('approve').hidden)",
+            Duration::from_secs(60)
+        )
+        .unwrap(),
+        "no proposal on the page: {:?}\nvision:\n{}",
+        b.evaluate("JSON.stringify(window.lava.last)").ok(),
+        vision.log_text()
     );
+    let proposal = b.evaluate("window.lava.last.decision").unwrap();
+    assert_eq!(proposal["pick"], "taken", "{proposal}");
+    std::thread::sleep(Duration::from_secs(2));
+    watch.poll();
+    let st = watch.last.unwrap();
+    assert_eq!(
+        st.last_finished, finished,
+        "a bite ran before approval: {st:?}"
+    );
+    assert_eq!(st.executing, 0, "a bite started before approval: {st:?}");
+    b.screenshot_png(&shots.join("panel-proposal.png")).unwrap();
+    b.key("Enter").unwrap();
+    assert!(
+        watch.until(Duration::from_secs(60), |s| MOVING.contains(&s.state)),
+        "the approved bite did not start: {watch:?}\n{}",
+        vision.log_text()
+    );
+    let last = vision.decisions().last().cloned().unwrap();
+    assert_eq!(last["pick"], "taken", "{last}");
+    let target = &last["target"]["centroid"];
+    let want = in_bowl_frame(centre, &last["bowl"]);
+    let got = [target[0].as_f64().unwrap(), target[1].as_f64().unwrap()];
+    let off = ((got[0] - want[0]).powi(2) + (got[1] - want[1]).powi(2)).sqrt();
+    assert!(
+        off < 0.03,
+        "the target {got:?} is not the chosen chunk {want:?} ({off:.3} m)"
+    );
+
+    // Autonomous again; once the arm moves, Escape stops it.
+    b.key("a").unwrap();
     b.key("Escape").unwrap();
     assert!(
         watch.until(Duration::from_secs(5), |s| s.state == S::Faulted as u32
@@ -176,6 +276,8 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
         .unwrap());
     b.screenshot_png(&shots.join("panel-stopped.png")).unwrap();
 
+    let cpu_share = 100.0 * (panel.cpu_seconds().unwrap() - cpu0) / wall0.elapsed().as_secs_f64();
+    println!("lava-panel CPU with the page open: {cpu_share:.1} % of one core");
     let mut latency: Vec<f64> = b
         .evaluate("window.lava.frames.map((f) => f.latency_ms)")
         .unwrap()
@@ -197,6 +299,8 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
             &[
                 Measurement::new("frame capture -> drawn on the page p50", p50, "ms").note(&note),
                 Measurement::new("frame capture -> drawn on the page p95", p95, "ms").note(&note),
+                Measurement::new("lava-panel CPU with a page open", cpu_share, "% of a core")
+                    .note("user + system time over the meal's paused, asked and stopped phases"),
             ],
         )
         .unwrap();

@@ -17,6 +17,7 @@
 
 pub mod arm_watch;
 pub mod freeze;
+pub mod operator;
 
 use crate::camera_pose::camera_pose;
 use crate::pipeline::{DecideError, Outcome, Pipeline};
@@ -25,10 +26,15 @@ use arm_watch::{ArmPhase, ArmWatch};
 use freeze::FreezeWatch;
 use lava_config::vision::LoopParams;
 use lava_config::WorkcellConfig;
+use lava_msg::decision::{
+    publish_decision, DecisionMeta, DecisionPicture, STATUS_AWAITING_APPROVAL, STATUS_PUBLISHED,
+};
+use lava_msg::operator::VisionRequest;
 use lava_msg::ports::{self, IpcPublisher};
 use lava_msg::{
     service, ControllerStatus, Header, PrimitiveCommand, VisionError, VisionState, VisionStatus,
 };
+use operator::{same_bite, OperatorState, Proposal};
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -95,6 +101,8 @@ struct Ports {
     status: ports::IpcSubscriber<ControllerStatus>,
     commands: IpcPublisher<PrimitiveCommand>,
     vision: IpcPublisher<VisionStatus>,
+    decisions: IpcPublisher<DecisionPicture>,
+    requests: ports::IpcSubscriber<VisionRequest>,
 }
 
 fn open_ports(prefix: &str) -> Result<Ports, LiveError> {
@@ -102,11 +110,16 @@ fn open_ports(prefix: &str) -> Result<Ports, LiveError> {
     let status = ports::subscriber(&node, &service::scoped(prefix, service::CONTROLLER_STATUS))?;
     let commands = ports::publisher(&node, &service::scoped(prefix, service::PRIMITIVE_COMMAND))?;
     let vision = ports::publisher(&node, &service::scoped(prefix, service::VISION_STATUS))?;
+    let decisions =
+        ports::decision_publisher(&node, &service::scoped(prefix, service::DECISION_PICTURE))?;
+    let requests = ports::subscriber(&node, &service::scoped(prefix, service::VISION_REQUEST))?;
     Ok(Ports {
         _node: node,
         status,
         commands,
         vision,
+        decisions,
+        requests,
     })
 }
 
@@ -132,6 +145,9 @@ struct Live<'a> {
     last_warned: Option<String>,
     source_ended: bool,
     started_ns: u64,
+    operator: OperatorState,
+    proposal: Option<Proposal>,
+    proposals: u64,
 }
 
 fn nanos(d: Duration) -> u64 {
@@ -174,6 +190,9 @@ pub fn run(
         last_warned: None,
         source_ended: false,
         started_ns: now,
+        operator: OperatorState::default(),
+        proposal: None,
+        proposals: 0,
     };
     let deadline = live
         .opts
@@ -202,6 +221,7 @@ pub fn run(
 impl Live<'_> {
     /// One pass; true when the loop is over.
     fn step(&mut self, now: u64) -> bool {
+        self.read_requests();
         self.read_statuses(now);
         self.read_frames(now);
         self.heartbeat(now);
@@ -213,6 +233,30 @@ impl Live<'_> {
             || (self.source_ended && self.pending.is_none() && self.newest.is_none());
         self.set_state(state, now);
         over
+    }
+
+    fn read_requests(&mut self) {
+        while let Ok(Some(r)) = self.ports.requests.receive() {
+            if let Some(px) = self.operator.take(r.payload()) {
+                tracing::info!(
+                    "the operator chose the piece at pixel ({:.0}, {:.0})",
+                    px[0],
+                    px[1]
+                );
+                self.pipeline.set_pick(Some(px));
+            }
+        }
+        if !self.operator.asks() {
+            self.proposal = None;
+        }
+    }
+
+    /// Whether a bite waits for approval and needs no fresh look yet (re-decided once a
+    /// second, and at once after an approval).
+    fn awaiting_approval(&self, now: u64) -> bool {
+        self.proposal.is_some_and(|p| {
+            self.operator.approved < p.id && now.saturating_sub(p.decided_ns) < 1_000_000_000
+        })
     }
 
     fn read_statuses(&mut self, now: u64) {
@@ -334,6 +378,9 @@ impl Live<'_> {
             return VisionState::CameraLost;
         }
         match phase {
+            ArmPhase::Waiting { .. } | ArmPhase::Done { .. } if self.awaiting_approval(now) => {
+                VisionState::AwaitingApproval
+            }
             ArmPhase::Waiting { since_ns } | ArmPhase::Done { since_ns }
                 if self.ready(since_ns) =>
             {
@@ -383,6 +430,9 @@ impl Live<'_> {
             Ok(outcome) => {
                 let sequence = self.last_sequence + 1;
                 let mut cmd = outcome.command(sequence, capture_ns);
+                if self.operator.asks() && !self.approved(&cmd, &view, &outcome, now) {
+                    return;
+                }
                 let published_ns = lava_msg::clock::now_ns();
                 cmd.header.publish_ns = published_ns;
                 if let Err(e) = self.ports.commands.send_copy(cmd) {
@@ -391,6 +441,9 @@ impl Live<'_> {
                 }
                 self.last_sequence = sequence;
                 self.last_published_ns = published_ns;
+                if outcome.pick != lava_msg::decision::PICK_NONE {
+                    self.pipeline.set_pick(None);
+                }
                 self.pending = Some(Pending {
                     sequence,
                     bowl_done: cmd.kind == lava_msg::CommandKind::BowlDone as u32,
@@ -403,6 +456,7 @@ impl Live<'_> {
                 self.status.error = VisionError::None as u32;
                 self.last_warned = None;
                 log_decision(&cmd, &frame, &outcome, published_ns);
+                self.picture(&view, &outcome, &cmd, STATUS_PUBLISHED, sequence);
                 if let Some(dir) = &self.opts.overlays {
                     let path = dir.join(format!("decision_{sequence:04}.png"));
                     if let Err(e) = self.pipeline.write_overlay(&path, &view, &outcome) {
@@ -423,6 +477,82 @@ impl Live<'_> {
                 } as u32;
                 self.warn_once(&format!("no decision on frame {}: {e}", frame.sequence()));
             }
+        }
+    }
+
+    /// "Ask before each bite": true when `cmd` is the bite the operator approved; otherwise
+    /// it becomes (or stays) the proposal on show.
+    fn approved(
+        &mut self,
+        cmd: &PrimitiveCommand,
+        view: &crate::pipeline::FrameView,
+        outcome: &Outcome,
+        now: u64,
+    ) -> bool {
+        match self.proposal {
+            Some(p) if same_bite(&p.command, cmd) && self.operator.approved >= p.id => {
+                self.proposal = None;
+                true
+            }
+            Some(p) if same_bite(&p.command, cmd) => {
+                self.proposal = Some(Proposal {
+                    command: *cmd,
+                    decided_ns: now,
+                    ..p
+                });
+                false
+            }
+            _ => {
+                self.proposals += 1;
+                let id = self.proposals;
+                self.proposal = Some(Proposal {
+                    id,
+                    command: *cmd,
+                    decided_ns: now,
+                });
+                tracing::info!(
+                    proposal = id,
+                    kind = cmd.kind,
+                    "a bite waits for the operator's approval"
+                );
+                self.picture(view, outcome, cmd, STATUS_AWAITING_APPROVAL, id);
+                false
+            }
+        }
+    }
+
+    /// Publishes the decision drawn over its frame for the panel.
+    fn picture(
+        &mut self,
+        view: &crate::pipeline::FrameView,
+        outcome: &Outcome,
+        cmd: &PrimitiveCommand,
+        status: u32,
+        id: u64,
+    ) {
+        let rgb = match self.pipeline.overlay_rgb(view, outcome) {
+            Ok(rgb) => rgb,
+            Err(e) => return self.warn_once(&format!("no decision picture: {e}")),
+        };
+        let meta = DecisionMeta {
+            header: lava_msg::Header {
+                sequence: id,
+                capture_ns: cmd.header.capture_ns,
+                publish_ns: 0,
+            },
+            command_sequence: if status == STATUS_PUBLISHED {
+                cmd.header.sequence
+            } else {
+                0
+            },
+            status,
+            kind: cmd.kind,
+            params: cmd.params,
+            pick: outcome.pick,
+            latency_ns: lava_msg::clock::now_ns().saturating_sub(cmd.header.capture_ns),
+        };
+        if let Err(e) = publish_decision(&self.ports.decisions, &meta, &rgb) {
+            self.warn_once(&format!("decision picture not sent: {e}"));
         }
     }
 
