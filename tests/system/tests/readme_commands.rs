@@ -161,6 +161,7 @@ fn every_readme_command_runs_as_documented() {
                 let stdout = check(line, out);
                 assert!(stdout.contains("bite  1 at"), "{stdout}");
                 assert!(stdout.contains("tally:"), "{stdout}");
+                assert!(stdout.contains("operator panel"), "{stdout}");
                 let report = std::fs::read_to_string(dir.join("out/demo/report.md")).unwrap();
                 assert!(report.contains("spoon_path.png"), "{report}");
                 assert!(dir.join("out/demo/bites.png").is_file());
