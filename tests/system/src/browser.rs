@@ -829,6 +829,9 @@ impl KeyDefinition {
             "ArrowUp" => (38, None),
             "ArrowRight" => (39, None),
             "ArrowDown" => (40, None),
+            "F1" => (112, None),
+            "F2" => (113, None),
+            "F3" => (114, None),
             _ => return None,
         };
         Some(KeyDefinition {

@@ -7,7 +7,8 @@
 //! switching to "ask before each bite": vision proposes that chunk and the controller gets
 //! nothing until Enter approves it; Space resumes; Escape stops the arm (a
 //! controlled stop, fault OperatorStop shown in words) with 0 limit violations counted by
-//! the simulator. Screenshots go to `controller/panel/screenshots/`. The frame capture ->
+//! the simulator; on a tablet-size viewport the controls are on screen; one-switch scanning
+//! presses the highlighted control. Screenshots go to `controller/panel/screenshots/`. The frame capture ->
 //! drawn-on-the-page latency measured in the page is printed and, under `scripts/bench`
 //! (`$LAVA_BENCH_DIR`), written as `panel.json`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -276,6 +277,45 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
         .unwrap());
     b.screenshot_png(&shots.join("panel-stopped.png")).unwrap();
 
+    // A tablet in portrait: the controls are on screen without scrolling.
+    b.set_viewport(820, 1180).unwrap();
+    b.evaluate("window.scrollTo(0, 0)").unwrap();
+    let bottom = b
+        .evaluate(
+            "document.getElementById('stop').getBoundingClientRect().bottom <= window.innerHeight",
+        )
+        .unwrap();
+    assert_eq!(
+        bottom,
+        serde_json::Value::Bool(true),
+        "the controls are off screen on a tablet"
+    );
+    b.screenshot_png(&shots.join("panel-tablet.png")).unwrap();
+    // One switch: F2 starts scanning, the switch (Space) presses the highlighted control.
+    let sent = b
+        .evaluate("window.lava.controls.length")
+        .unwrap()
+        .as_u64()
+        .unwrap();
+    b.key("F2").unwrap();
+    assert!(b
+        .wait_for(
+            "!!document.querySelector('nav.controls button.scanned')",
+            Duration::from_secs(5)
+        )
+        .unwrap());
+    let highlighted = b
+        .evaluate("document.querySelector('nav.controls button.scanned').id")
+        .unwrap();
+    b.key(" ").unwrap();
+    assert!(
+        b.wait_for(
+            &format!("window.lava.controls.length > {sent}"),
+            Duration::from_secs(5)
+        )
+        .unwrap(),
+        "the switch did not press the highlighted control ({highlighted})"
+    );
     let cpu_share = 100.0 * (panel.cpu_seconds().unwrap() - cpu0) / wall0.elapsed().as_secs_f64();
     println!("lava-panel CPU with the page open: {cpu_share:.1} % of one core");
     let mut latency: Vec<f64> = b

@@ -6,10 +6,13 @@
 //! always names the bite the operator saw; a different bite is a new proposal with a new id.
 
 use lava_msg::operator::{BiteMode, VisionRequest};
-use lava_msg::PrimitiveCommand;
+use lava_msg::{CommandKind, PrimitiveCommand};
 
-/// Parameters closer than this (m, rad) are the same bite.
-const SAME_BITE: f64 = 0.01;
+/// Distances (delta, push, depth) closer than this are the same bite, m.
+const SAME_DISTANCE: f64 = 0.015;
+/// Headings (gamma) closer than this are the same bite, rad (a chunk near the bowl's centre
+/// has a heading that swings with each frame's mask).
+const SAME_HEADING: f64 = 0.15;
 
 /// What the operator asked for, as vision keeps it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,13 +69,27 @@ pub struct Proposal {
     pub decided_ns: u64,
 }
 
-/// Same kind and parameters within [`SAME_BITE`].
+/// Same kind, distances within [`SAME_DISTANCE`], the heading (parameter 1 of the scoops
+/// and the align) within [`SAME_HEADING`].
 pub fn same_bite(a: &PrimitiveCommand, b: &PrimitiveCommand) -> bool {
+    let heading = matches!(
+        CommandKind::from_wire(a.kind),
+        Some(CommandKind::WallGuidedScoop | CommandKind::Align)
+    );
     a.kind == b.kind
         && a.params
             .iter()
             .zip(&b.params)
-            .all(|(x, y)| (x - y).abs() <= SAME_BITE)
+            .enumerate()
+            .all(|(i, (x, y))| {
+                let d = (x - y).abs();
+                if heading && i == 1 {
+                    let wrapped = d.rem_euclid(std::f64::consts::TAU);
+                    wrapped.min(std::f64::consts::TAU - wrapped) <= SAME_HEADING
+                } else {
+                    d <= SAME_DISTANCE
+                }
+            })
 }
 
 #[cfg(test)]
