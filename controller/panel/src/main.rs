@@ -1,8 +1,10 @@
 //! `lava-panel`: the operator panel, a separate process so that nothing on the web side can
 //! touch the 500 Hz loop. It serves one local page (assets embedded) that shows the live
-//! camera, the controller's state as a timeline, vision's state and the meal's tally, and
-//! lets a person pause, resume and stop a meal; those actions travel to `lava-controller` as
-//! typed iceoryx2 messages ([`lava_msg::operator::OperatorCommand`]).
+//! camera, vision's last decision drawn over its frame, the controller's state as a timeline,
+//! vision's state and the meal's tally, and lets a person pause, resume and stop a meal
+//! (typed iceoryx2 messages to `lava-controller`: [`lava_msg::operator::OperatorCommand`]),
+//! choose the next piece by tapping it, and switch to "ask before each bite" and approve each
+//! proposed bite (to `lava-vision`: [`lava_msg::operator::VisionRequest`]).
 //!
 //! Binds 127.0.0.1:8088 by default. Any other address needs `--token-file`: control requests
 //! then carry that token (`X-Lava-Token`), and a page without it is read-only. Prints
