@@ -156,25 +156,6 @@ impl Snapshot {
     }
 }
 
-fn state_name(s: ControllerState) -> &'static str {
-    use ControllerState::*;
-    match s {
-        Starting => "starting",
-        MoveToObservation => "move_to_observation",
-        WaitCommand => "wait_command",
-        Planning => "planning",
-        Execute => "execute",
-        Lift => "lift",
-        MoveToTransfer => "move_to_transfer",
-        Transfer => "transfer",
-        Return => "return",
-        Done => "done",
-        Stopping => "stopping",
-        Faulted => "faulted",
-        Paused => "paused",
-    }
-}
-
 fn phase(s: Option<ControllerState>) -> &'static str {
     use ControllerState::*;
     match s {
@@ -232,10 +213,7 @@ impl From<&ControllerStatus> for ControllerView {
     fn from(s: &ControllerStatus) -> Self {
         let state = ControllerState::from_wire(s.state);
         ControllerView {
-            state: state.map_or_else(
-                || format!("unknown ({})", s.state),
-                |x| state_name(x).to_owned(),
-            ),
+            state: state.map_or_else(|| format!("unknown ({})", s.state), |x| x.name().to_owned()),
             phase: phase(state),
             fault: fault_words(s.fault),
             executing: s.executing,

@@ -57,6 +57,26 @@ impl ControllerState {
         .into_iter()
         .find(|s| *s as u32 == v)
     }
+
+    /// A short name (`wait_command`, `execute`, ...).
+    pub fn name(self) -> &'static str {
+        use ControllerState::*;
+        match self {
+            Starting => "starting",
+            MoveToObservation => "move_to_observation",
+            WaitCommand => "wait_command",
+            Planning => "planning",
+            Execute => "execute",
+            Lift => "lift",
+            MoveToTransfer => "move_to_transfer",
+            Transfer => "transfer",
+            Return => "return",
+            Done => "done",
+            Stopping => "stopping",
+            Faulted => "faulted",
+            Paused => "paused",
+        }
+    }
 }
 
 /// Fault codes, as the numbers in [`ControllerStatus::fault`].

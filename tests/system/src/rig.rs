@@ -75,6 +75,28 @@ impl Rig {
         seq
     }
 
+    /// The last step of an operator's recovery: start a new controller (the faulted one has
+    /// exited), wait until it holds at the observation pose, and check that the next command
+    /// is carried out. Returns the new controller.
+    pub fn restart_and_carry_out_next(&mut self) -> ControllerProcess {
+        let mut watch = Watch::new(&self.prefix);
+        let again = ControllerProcess::start(self.sim.host, &self.prefix, "");
+        assert!(
+            watch.until(Duration::from_secs(30), |s| s.state
+                == S::WaitCommand as u32),
+            "the restarted controller never waited: {watch:?}\n{}",
+            again.log_text()
+        );
+        let seq = self.publisher.send(DIRECT, [0.03, 0.0, 0.0]);
+        assert!(
+            watch.until(Duration::from_secs(90), |s| s.last_finished == seq
+                && s.state == S::WaitCommand as u32),
+            "the next command was not carried out: {watch:?}\n{}",
+            again.log_text()
+        );
+        again
+    }
+
     /// True when the simulator runs no program.
     pub fn program_stopped(&self) -> bool {
         self.sim.dashboard("programState").starts_with("STOPPED")

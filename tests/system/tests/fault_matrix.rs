@@ -20,7 +20,7 @@
 use lava_msg::{ControllerState as S, FaultCode};
 use lava_system_tests::controller::{scratch, ControllerProcess, Watch};
 use lava_system_tests::faults::FaultRow;
-use lava_system_tests::rig::{Rig, DIRECT};
+use lava_system_tests::rig::Rig;
 use lava_system_tests::vision::VisionProcess;
 use lava_system_tests::{binary, SimProcess};
 use std::net::Ipv4Addr;
@@ -360,21 +360,7 @@ fn after_a_protective_stop_the_operator_unlocks_restarts_and_the_meal_goes_on() 
         "the faulted controller did not exit 0 on SIGINT:\n{}",
         r.ctl.log_text()
     );
-    let mut watch = Watch::new(&r.prefix);
-    let again = ControllerProcess::start(r.sim.host, &r.prefix, "");
-    assert!(
-        watch.until(Duration::from_secs(30), |s| s.state
-            == S::WaitCommand as u32),
-        "the restarted controller never waited: {watch:?}\n{}",
-        again.log_text()
-    );
-    let seq = r.publisher.send(DIRECT, [0.03, 0.0, 0.0]);
-    assert!(
-        watch.until(Duration::from_secs(90), |s| s.last_finished == seq
-            && s.state == S::WaitCommand as u32),
-        "the next command was not carried out: {watch:?}\n{}",
-        again.log_text()
-    );
+    let _again = r.restart_and_carry_out_next();
     let violations = r.sim.stat("violations");
     assert_eq!(violations, 0);
     let mut row = FaultRow::since(

@@ -19,7 +19,7 @@
 use lava_msg::{ControllerState as S, FaultCode};
 use lava_system_tests::controller::{ControllerProcess, Watch};
 use lava_system_tests::faults::FaultRow;
-use lava_system_tests::rig::{Rig, DIRECT};
+use lava_system_tests::rig::Rig;
 use std::path::Path;
 use std::sync::Mutex;
 use std::thread::JoinHandle;
@@ -76,6 +76,13 @@ fn hog(cpu: usize, burst: Duration, gap: Duration, bursts: u32) -> JoinHandle<bo
     })
 }
 
+/// Runs the hog on the loop's core to the end; fails when it could not get its priority.
+fn run_hog(burst: Duration, gap: Duration, bursts: u32) {
+    let cpu = loop_cpu();
+    let ran = hog(cpu, burst, gap, bursts).join().unwrap();
+    assert!(ran, "the hog could not get SCHED_FIFO on cpu {cpu}");
+}
+
 fn overruns(w: &Watch) -> u64 {
     w.last.map_or(0, |s| s.overruns)
 }
@@ -88,19 +95,7 @@ fn a_cpu_hog_in_short_bursts_costs_overruns_and_the_primitive_completes() {
     r.watch.poll();
     let before = overruns(&r.watch);
     let injected = Instant::now();
-    let ran = hog(
-        loop_cpu(),
-        Duration::from_millis(20),
-        Duration::from_millis(130),
-        10,
-    )
-    .join()
-    .unwrap();
-    assert!(
-        ran,
-        "the hog could not get SCHED_FIFO on cpu {}",
-        loop_cpu()
-    );
+    run_hog(Duration::from_millis(20), Duration::from_millis(130), 10);
     assert!(
         r.watch
             .until(Duration::from_secs(30), |s| s.last_finished == seq
@@ -139,14 +134,7 @@ fn a_cpu_hog_longer_than_the_watchdog_stops_the_arm_and_latches() {
     r.mid_primitive();
     let injected = Instant::now();
     // The tests' watchdog is 100 periods (0.2 s): starve the loop for 0.5 s.
-    let ran = hog(loop_cpu(), Duration::from_millis(500), Duration::ZERO, 1)
-        .join()
-        .unwrap();
-    assert!(
-        ran,
-        "the hog could not get SCHED_FIFO on cpu {}",
-        loop_cpu()
-    );
+    run_hog(Duration::from_millis(500), Duration::ZERO, 1);
     assert!(
         r.watch
             .until(Duration::from_secs(5), |st| st.state == S::Faulted as u32),
@@ -220,21 +208,7 @@ fn after_an_emergency_stop_the_operator_recovers_and_the_meal_goes_on() {
     r.sim.dashboard("sim release emergency stop");
     assert_eq!(r.sim.dashboard("power on"), "Powering on");
     assert_eq!(r.sim.dashboard("brake release"), "Brake releasing");
-    let mut watch = Watch::new(&r.prefix);
-    let again = ControllerProcess::start(r.sim.host, &r.prefix, "");
-    assert!(
-        watch.until(Duration::from_secs(30), |s| s.state
-            == S::WaitCommand as u32),
-        "the restarted controller never waited: {watch:?}\n{}",
-        again.log_text()
-    );
-    let seq = r.publisher.send(DIRECT, [0.03, 0.0, 0.0]);
-    assert!(
-        watch.until(Duration::from_secs(90), |s| s.last_finished == seq
-            && s.state == S::WaitCommand as u32),
-        "the next command was not carried out: {watch:?}\n{}",
-        again.log_text()
-    );
+    let _again = r.restart_and_carry_out_next();
     let violations = r.sim.stat("violations");
     assert_eq!(violations, 0);
     let mut row = FaultRow::since(

@@ -13,6 +13,7 @@
 //! (`$LAVA_BENCH_DIR`), written as `panel.json`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use glam::Vec3;
 use lava_msg::ports;
 use lava_msg::truth::REGION_BOWL;
 use lava_msg::{ControllerState as S, FaultCode};
@@ -22,6 +23,7 @@ use lava_system_tests::panel::PanelProcess;
 use lava_system_tests::vision::{TruthWatch, VisionProcess};
 use lava_system_tests::SimProcess;
 use lava_testkit::bench::{percentile, write_report, Measurement};
+use lava_vision::policy::CameraView;
 use std::net::Ipv4Addr;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -68,14 +70,10 @@ fn chunk_in_view(camera: &str, truth: &mut TruthWatch) -> ([f64; 2], [f64; 3]) {
                 continue;
             };
             let c = t.chunk_centre[i];
-            let m = &f.camera_pose;
-            let d = [c[0] - m[3], c[1] - m[7], c[2] - m[11]];
-            // camera = R^T (p - t), R row-major in the pose's upper-left 3 x 3.
-            let cam: Vec<f64> = (0..3)
-                .map(|j| m[j] * d[0] + m[4 + j] * d[1] + m[8 + j] * d[2])
-                .collect();
-            let [fx, fy, cx, cy] = f.intrinsics;
-            return ([fx * cam[0] / cam[2] + cx, fy * cam[1] / cam[2] + cy], c);
+            let view = CameraView::new(f.intrinsics, &f.camera_pose).unwrap();
+            let p = Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32);
+            let [u, v] = view.project(p).unwrap();
+            return ([f64::from(u), f64::from(v)], c);
         }
         std::thread::sleep(Duration::from_millis(20));
     }
