@@ -455,7 +455,6 @@ impl Live<'_> {
                 self.status.header.capture_ns = capture_ns;
                 self.status.error = VisionError::None as u32;
                 self.last_warned = None;
-                log_decision(&cmd, &frame, &outcome, published_ns);
                 self.picture(&view, &outcome, &cmd, STATUS_PUBLISHED, sequence);
                 if let Some(dir) = &self.opts.overlays {
                     let path = dir.join(format!("decision_{sequence:04}.png"));
@@ -463,6 +462,8 @@ impl Live<'_> {
                         tracing::warn!("{e}");
                     }
                 }
+                // Last, so that a reader of the decision line finds its overlay on disk.
+                log_decision(&cmd, &frame, &outcome, published_ns);
             }
             Err(e) => {
                 self.status.errors += 1;
