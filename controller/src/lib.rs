@@ -9,6 +9,8 @@
 //!   tick ([`rt::loop_tick`]), the telemetry ring;
 //! - [`telemetry`]: the per-tick telemetry drain (CSV, iceoryx2) and its report;
 //! - [`servo_test`]: the link check that streams a servo trajectory and counts late cycles;
+//! - [`supervisor`]: `run`'s main-thread side: starts the loop's thread, and recovers a
+//!   latched protective or operator stop when the operator unlocks;
 //! - [`workcell`]: the planner's configuration from the workcell file.
 //!
 //! The binary (`lava-controller`) adds the commands: `run`, `servo-test`, `report`, and the
@@ -20,5 +22,6 @@ pub mod link;
 pub mod rt;
 pub mod safety;
 pub mod servo_test;
+pub mod supervisor;
 pub mod telemetry;
 pub mod workcell;

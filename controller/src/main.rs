@@ -1,4 +1,5 @@
-//! `lava-controller`: LAVA's robot-side controller.
+//! `lava-controller`: LAVA's robot-side controller (`run`, `unlock`, `doctor`, `report`,
+//! `servo-test` and the behaviour-cloning commands).
 
 mod cmd;
 
@@ -52,6 +53,18 @@ enum Command {
         /// Stop after this many seconds (default: until Ctrl-C).
         #[arg(long)]
         seconds: Option<f64>,
+    },
+    /// Recover a running controller from a protective stop (or an operator stop): the
+    /// protective stop is unlocked on the robot's dashboard, a new control program is armed,
+    /// the arm returns to the observation pose and the meal goes on with vision's next
+    /// command. The panel's Unlock button does the same.
+    Unlock {
+        /// Confirm that the cause of the stop is cleared and the arm may move again.
+        #[arg(long)]
+        confirm: bool,
+        /// Prefix of the iceoryx2 service names (as given to `run`).
+        #[arg(long, default_value = "")]
+        service_prefix: String,
     },
     /// Check what the compute box lacks for real-time feeding (kernel, limits, governor,
     /// isolated cores, camera, the robot's reachability and remote-control mode).
@@ -201,6 +214,10 @@ fn main() -> anyhow::Result<()> {
             cmd::run::run(&load(&config, &workcell, host)?, args)
         }
         Command::Report { file } => cmd::report::run(&file),
+        Command::Unlock {
+            confirm,
+            service_prefix,
+        } => cmd::unlock::run(&service_prefix, confirm),
         Command::Doctor {
             config,
             workcell,

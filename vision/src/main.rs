@@ -64,7 +64,8 @@ enum Command {
     },
     /// Load, check and warm up the models.
     Check,
-    /// The live loop: look, decide, publish, wait for the controller, until the bowl is done.
+    /// The live loop: look, decide, publish, wait for the controller, until the bowl is done
+    /// (or, with --wait-for-start, meal after meal as the operator starts them).
     Run {
         /// Vision configuration (TOML); defaults apply without one.
         #[arg(long)]
@@ -97,6 +98,10 @@ enum Command {
         /// to (`sim rotate bowl DEG`); without it vision asks in its log.
         #[arg(long)]
         turn_bowl_dashboard: Option<std::net::Ipv4Addr>,
+        /// Wait for the operator's start (the panel's Start button) before each meal, and
+        /// keep running after a bowl is done (default: start at once, end with the bowl).
+        #[arg(long)]
+        wait_for_start: bool,
     },
     /// Decide on image files, as seen from the workcell's observation pose.
     Infer {
@@ -181,6 +186,7 @@ fn main() -> anyhow::Result<()> {
             seconds,
             policy,
             turn_bowl_dashboard,
+            wait_for_start,
         } => {
             let (mut cfg, base) = vision_config(&config)?;
             let workcell = lava_config::from_file_or_default::<WorkcellFile>(workcell.as_deref())?;
@@ -206,11 +212,12 @@ fn main() -> anyhow::Result<()> {
                 max_seconds: seconds,
                 timing: cfg.live,
                 turn_bowl_dashboard,
+                wait_for_start,
             };
             let s = lava_vision::live::run(&mut pipe, &workcell, source, opts, stop)?;
             eprintln!(
-                "vision: {} frames ({} bad), {} decisions, {} without a decision; bowl done: {}",
-                s.frames, s.bad_frames, s.decisions, s.errors, s.bowl_done
+                "vision: {} frames ({} bad), {} decisions, {} without a decision; bowl done: {}; meals started by the operator: {}",
+                s.frames, s.bad_frames, s.decisions, s.errors, s.bowl_done, s.meals_started
             );
         }
         Command::Infer {

@@ -20,7 +20,7 @@ function renderState(s) {
   window.lava.last = s;
   tokenRequired = !!s.token_required;
   $("readonly").hidden = !readOnly();
-  for (const b of document.querySelectorAll("button[data-action]")) b.disabled = readOnly();
+  for (const b of document.querySelectorAll("button[data-action], button[data-needs-token]")) b.disabled = readOnly();
   const c = s.controller;
   $("phase").textContent = c ? c.phase : "no controller";
   $("phase").dataset.state = c ? c.state : "";
@@ -33,6 +33,10 @@ function renderState(s) {
   const fault = c && c.fault ? c.fault : (s.vision && s.vision.error ? s.vision.error : "");
   $("fault").hidden = !fault;
   $("fault").textContent = fault;
+  $("unlock").hidden = !(c && c.unlockable);
+  $("confirm-why").textContent = c && c.fault ? c.fault : "";
+  if (!(c && c.unlockable) && $("confirm-unlock").open) $("confirm-unlock").close();
+  $("start").hidden = !(s.vision && s.vision.state === "waiting_for_start");
   const d = s.decision;
   $("ask").setAttribute("aria-pressed", String(!!s.ask));
   const awaiting = !!(d && d.status === "awaiting_approval" && s.ask);
@@ -103,8 +107,25 @@ window.lava.send = send;
 let scanTimer = null;
 let scanIndex = -1;
 function scanTargets() {
-  return [...document.querySelectorAll("nav.controls button")].filter((b) => !b.disabled);
+  const scope = dialogOpen() ? "#confirm-unlock button" : "nav.controls button";
+  return [...document.querySelectorAll(scope)].filter((b) => !b.disabled && !b.hidden);
 }
+function dialogOpen() {
+  return $("confirm-unlock").open;
+}
+
+// Unlock moves the arm again: it asks first, in a dialog whose buttons take the focus (and
+// the switch's scanning); only "Yes" sends it, with its confirmation.
+function askUnlock() {
+  if (readOnly() || $("unlock").hidden) return;
+  $("confirm-unlock").showModal();
+  $("confirm-no").focus();
+}
+$("confirm-yes").addEventListener("click", () => {
+  $("confirm-unlock").close();
+  send("unlock", { confirm: true });
+});
+$("confirm-no").addEventListener("click", () => $("confirm-unlock").close());
 function setScanning(on) {
   $("scan").setAttribute("aria-pressed", String(on));
   clearInterval(scanTimer);
@@ -114,6 +135,7 @@ function setScanning(on) {
   scanTimer = setInterval(() => {
     const t = scanTargets();
     for (const b of t) b.classList.remove("scanned");
+    if (t.length === 0) return;
     scanIndex = (scanIndex + 1) % t.length;
     t[scanIndex].classList.add("scanned");
     t[scanIndex].focus();
@@ -131,6 +153,8 @@ document.addEventListener("click", (ev) => {
   if (b.id === "scan") return setScanning(b.getAttribute("aria-pressed") !== "true");
   if (b.id === "ask") return send(b.getAttribute("aria-pressed") === "true" ? "autonomous" : "ask");
   if (b.id === "approve") return approve();
+  if (b.id === "unlock") return askUnlock();
+  if (b.closest("dialog")) return;
   if (b.dataset.action) send(b.dataset.action);
 });
 
@@ -159,6 +183,9 @@ document.addEventListener("keydown", (ev) => {
     if (t) t.click();
     return;
   }
+  // In the unlock dialog only its own keys count: Enter presses the focused button (Cancel
+  // at first), Esc cancels (the dialog's own behaviour).
+  if (dialogOpen()) return;
   // Space always pauses or resumes (never "presses" the focused button); Enter approves
   // a proposed bite, else presses the focused button.
   if (ev.key === " ") {
@@ -170,6 +197,10 @@ document.addEventListener("keydown", (ev) => {
     approve();
   } else if (ev.key === "a" || ev.key === "A") {
     if (!readOnly()) $("ask").click();
+  } else if (ev.key === "u" || ev.key === "U") {
+    askUnlock();
+  } else if (ev.key === "m" || ev.key === "M") {
+    if (!readOnly() && !$("start").hidden) send("start");
   } else if (ev.key === "Escape") {
     if (!readOnly()) send("stop");
   } else if (ev.key === "F2") {

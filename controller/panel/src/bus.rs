@@ -10,7 +10,7 @@
 
 use crate::jpeg::encode_preview;
 use crate::view::{ControllerView, DecisionView, MealView, Snapshot, VisionView};
-use lava_msg::operator::{BiteMode, OperatorAction, OperatorCommand, VisionRequest};
+use lava_msg::operator::{next_sequence, BiteMode, OperatorAction, OperatorCommand, VisionRequest};
 use lava_msg::{clock, ports, service, ControllerStatus, Header, SimTruth, VisionStatus};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender};
@@ -39,6 +39,8 @@ pub enum BusRequest {
     Approve(u64),
     /// To vision: the piece at this pixel of the 640 x 480 frame is the next target.
     Pick([f32; 2]),
+    /// To vision: start a meal (a vision run with `--wait-for-start`).
+    Start,
 }
 
 /// What the web side reads.
@@ -168,7 +170,7 @@ fn run(
             }
         }
         while let Ok(request) = requests.try_recv() {
-            sequence += 1;
+            sequence = next_sequence(sequence);
             let now = clock::now_ns();
             let header = Header {
                 sequence,
@@ -177,11 +179,7 @@ fn run(
             };
             let sent = match request {
                 BusRequest::Operator(action) => operator
-                    .send_copy(OperatorCommand {
-                        header,
-                        action: action as u32,
-                        reserved: 0,
-                    })
+                    .send_copy(OperatorCommand::new(action, sequence))
                     .map(|_| ())
                     .map_err(|e| format!("{e:?}")),
                 other => {
@@ -221,6 +219,7 @@ fn apply(intent: &mut VisionRequest, request: BusRequest, sequence: u64) {
             intent.pick_u = u;
             intent.pick_v = v;
         }
+        BusRequest::Start => intent.start_meal = sequence,
         BusRequest::Operator(_) => {}
     }
 }

@@ -24,6 +24,8 @@ pub struct ControllerView {
     pub phase: &'static str,
     /// Fault in plain words ("" = none).
     pub fault: String,
+    /// Whether the operator's Unlock recovers the fault (a protective or operator stop).
+    pub unlockable: bool,
     /// Primitive executing (0 = none).
     pub executing: u64,
     /// Last primitive finished.
@@ -177,7 +179,7 @@ pub fn fault_words(code: u32) -> String {
         Some(None) => return String::new(),
         Some(RobotNotRunning) => "The robot's program stopped (pendant, watchdog or power).",
         Some(ProtectiveStop) => {
-            "Protective stop: check what the arm touched, then unlock on the pendant."
+            "Protective stop: check what the arm touched and clear it, then press Unlock."
         }
         Some(StaleState) => "The robot stopped sending its state.",
         Some(ConnectionLost) => "The connection to the robot was lost.",
@@ -188,7 +190,7 @@ pub fn fault_words(code: u32) -> String {
         Some(EmergencyStop) => {
             "Emergency stop: release the button, power on and release the brakes."
         }
-        Some(OperatorStop) => "Stopped by the operator.",
+        Some(OperatorStop) => "Stopped by the operator. Unlock to go on with the meal.",
         Option::None => return format!("unknown fault ({code})"),
     };
     words.to_owned()
@@ -216,6 +218,10 @@ impl From<&ControllerStatus> for ControllerView {
             state: state.map_or_else(|| format!("unknown ({})", s.state), |x| x.name().to_owned()),
             phase: phase(state),
             fault: fault_words(s.fault),
+            unlockable: matches!(
+                FaultCode::from_wire(s.fault),
+                Some(FaultCode::ProtectiveStop | FaultCode::OperatorStop)
+            ),
             executing: s.executing,
             last_finished: s.last_finished,
             scoops: s.scoops,

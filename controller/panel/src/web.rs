@@ -10,7 +10,8 @@
 //!   preflight, which is never answered) and, when the browser sends an `Origin`, come from
 //!   the page's own origin;
 //! - control requests are rate-limited ([`CONTROL_PER_SECOND`]);
-//! - the only thing a request can cause is one of the [`OperatorAction`]s.
+//! - the only thing a request can cause is one of the [`OperatorAction`]s or a request to
+//!   vision (mode, approval, pick, start); an unlock needs `"confirm": true` as well.
 
 use crate::bus::{lock, BusRequest, Latest};
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
@@ -96,9 +97,13 @@ async fn state_json(State(s): State<Arc<AppState>>) -> Response {
 /// A control request's body.
 #[derive(Debug, Deserialize)]
 pub struct ControlRequest {
-    /// `pause`, `resume`, `stop`, `ask`, `autonomous`, `approve` (with `proposal`) or `pick`
-    /// (with `u`, `v`: a pixel of the 640 x 480 frame).
+    /// `pause`, `resume`, `stop`, `unlock` (with `confirm: true`), `start`, `ask`,
+    /// `autonomous`, `approve` (with `proposal`) or `pick` (with `u`, `v`: a pixel of the
+    /// 640 x 480 frame).
     pub action: String,
+    /// An `unlock` must carry `true`: the operator confirmed that the cause of the stop is
+    /// cleared and the arm may move again.
+    pub confirm: Option<bool>,
     /// The proposal an `approve` names.
     pub proposal: Option<u64>,
     /// The chosen pixel of a `pick`.
@@ -107,21 +112,31 @@ pub struct ControlRequest {
     pub v: Option<f32>,
 }
 
+/// Why a control body is refused.
+const UNLOCK_UNCONFIRMED: &str =
+    "unlock needs \"confirm\": true (the operator has checked that the arm may move again)";
+
 /// The request a control body names, if it is a valid one.
-fn bus_request(req: &ControlRequest) -> Option<BusRequest> {
-    if let Some(a) = OperatorAction::from_name(&req.action) {
-        return Some(BusRequest::Operator(a));
+fn bus_request(req: &ControlRequest) -> Result<BusRequest, &'static str> {
+    const BAD: &str = "unknown action or bad arguments";
+    match OperatorAction::from_name(&req.action) {
+        Some(OperatorAction::Unlock) if req.confirm != Some(true) => {
+            return Err(UNLOCK_UNCONFIRMED)
+        }
+        Some(a) => return Ok(BusRequest::Operator(a)),
+        None => {}
     }
     let in_frame = |u: f32, v: f32| {
         (0.0..lava_msg::frame::FRAME_WIDTH as f32).contains(&u)
             && (0.0..lava_msg::frame::FRAME_HEIGHT as f32).contains(&v)
     };
     match (req.action.as_str(), req.proposal, req.u, req.v) {
-        ("ask", ..) => Some(BusRequest::Ask(true)),
-        ("autonomous", ..) => Some(BusRequest::Ask(false)),
-        ("approve", Some(id), ..) if id > 0 => Some(BusRequest::Approve(id)),
-        ("pick", _, Some(u), Some(v)) if in_frame(u, v) => Some(BusRequest::Pick([u, v])),
-        _ => None,
+        ("ask", ..) => Ok(BusRequest::Ask(true)),
+        ("autonomous", ..) => Ok(BusRequest::Ask(false)),
+        ("start", ..) => Ok(BusRequest::Start),
+        ("approve", Some(id), ..) if id > 0 => Ok(BusRequest::Approve(id)),
+        ("pick", _, Some(u), Some(v)) if in_frame(u, v) => Ok(BusRequest::Pick([u, v])),
+        _ => Err(BAD),
     }
 }
 
@@ -187,8 +202,9 @@ async fn control(
     if !take_from_bucket(&s) {
         return refusal(StatusCode::TOO_MANY_REQUESTS, "too many control requests");
     }
-    let Some(request) = bus_request(&req) else {
-        return refusal(StatusCode::BAD_REQUEST, "unknown action or bad arguments");
+    let request = match bus_request(&req) {
+        Ok(r) => r,
+        Err(why) => return refusal(StatusCode::BAD_REQUEST, why),
     };
     let sent = s
         .requests
@@ -276,6 +292,31 @@ mod tests {
         assert!(same_token("abc123", "abc123"));
         assert!(!same_token("abc124", "abc123"));
         assert!(!same_token("abc", "abc123"));
+    }
+
+    fn body(json: &str) -> ControlRequest {
+        serde_json::from_str(json).unwrap()
+    }
+
+    #[test]
+    fn an_unlock_needs_its_confirmation() {
+        assert_eq!(
+            bus_request(&body(r#"{"action":"unlock"}"#)),
+            Err(UNLOCK_UNCONFIRMED)
+        );
+        assert_eq!(
+            bus_request(&body(r#"{"action":"unlock","confirm":false}"#)),
+            Err(UNLOCK_UNCONFIRMED)
+        );
+        assert_eq!(
+            bus_request(&body(r#"{"action":"unlock","confirm":true}"#)),
+            Ok(BusRequest::Operator(OperatorAction::Unlock))
+        );
+        assert_eq!(
+            bus_request(&body(r#"{"action":"start"}"#)),
+            Ok(BusRequest::Start)
+        );
+        assert!(bus_request(&body(r#"{"action":"pick","u":700,"v":10}"#)).is_err());
     }
 
     #[test]

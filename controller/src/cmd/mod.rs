@@ -5,3 +5,4 @@ pub mod record_demo;
 pub mod report;
 pub mod run;
 pub mod servo_test;
+pub mod unlock;

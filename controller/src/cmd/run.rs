@@ -1,16 +1,16 @@
 //! `lava-controller run`: the feeding controller. Loads the trajectory library, starts the
-//! planner and telemetry threads (their ports first), then the real-time thread, which opens
-//! the robot link and runs the 500 Hz loop until Ctrl-C / SIGTERM (or `--seconds`, counted
-//! from the loop's first tick).
+//! planner and telemetry threads (their ports first), then the supervisor
+//! ([`lava_controller::supervisor`]), whose real-time thread opens the robot link and runs the
+//! 500 Hz loop until Ctrl-C / SIGTERM (or `--seconds`, counted from the loop's first tick).
+//! The supervisor carries out the operator's unlock (`lava-controller unlock`, the panel).
 
 use anyhow::Context;
 use lava_bc::{Planner, TrajectoryLibrary};
 use lava_config::ControllerConfig;
-use lava_controller::executor::{Executor, PlanWorker};
-use lava_controller::rt::control_loop::{self, LoopParts};
+use lava_controller::executor::PlanWorker;
 use lava_controller::rt::ring::{tick_ring, RING_TICKS};
-use lava_controller::rt::tick::{TickCore, TickRecord};
-use lava_controller::safety::SafetyFilter;
+use lava_controller::rt::tick::TickRecord;
+use lava_controller::supervisor::{LoopRecipe, Supervisor};
 use lava_controller::telemetry::TelemetryDrain;
 use lava_controller::workcell::planner_config;
 use lava_msg::service;
@@ -65,48 +65,42 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
     .spawn(ring_out, drain_stop.clone())
     .context("telemetry thread")?;
 
-    let executor = Executor::new(cfg.executor, cfg.servo.period_s, handoff);
-    let filter = SafetyFilter::new(cfg.limits, cfg.servo.period_s);
-    let started = Arc::new(AtomicBool::new(false));
-    let parts = LoopParts {
-        core: TickCore::new(executor, filter),
+    let recipe = LoopRecipe {
         cfg: cfg.clone(),
-        ring,
-        stop: stop.clone(),
-        started: started.clone(),
+        handoff,
         command_service: service::scoped(p, service::PRIMITIVE_COMMAND),
         operator_service: service::scoped(p, service::OPERATOR_COMMAND),
         require_rt: args.require_rt,
     };
-    let rt_thread = std::thread::Builder::new()
-        .name("lava-rt".to_owned())
-        .spawn(move || control_loop::run(parts))
-        .context("real-time thread")?;
-    if let Some(seconds) = args.seconds {
-        while !started.load(Ordering::Relaxed) && !rt_thread.is_finished() {
-            std::thread::sleep(Duration::from_millis(5));
+    let mut supervisor = Supervisor::start(recipe, ring).context("real-time thread")?;
+    let mut until = None;
+    while !stop.load(Ordering::Relaxed) && !supervisor.finished() {
+        if let (Some(seconds), None, true) = (args.seconds, until, supervisor.started()) {
+            until = Some(Instant::now() + Duration::from_secs_f64(seconds.clamp(0.0, 86_400.0)));
         }
-        let until = Instant::now() + Duration::from_secs_f64(seconds.clamp(0.0, 86_400.0));
-        while Instant::now() < until && !stop.load(Ordering::Relaxed) && !rt_thread.is_finished() {
-            std::thread::sleep(Duration::from_millis(20));
+        if until.is_some_and(|u| Instant::now() >= u) {
+            break;
         }
-        stop.store(true, Ordering::SeqCst);
+        supervisor.poll();
+        std::thread::sleep(Duration::from_millis(20));
     }
-    let joined = rt_thread.join();
+    stop.store(true, Ordering::SeqCst);
+    let rearms = supervisor.rearms;
+    let finished = supervisor.finish();
     drain_stop.store(true, Ordering::SeqCst);
     planner_stop.store(true, Ordering::SeqCst);
     let drained = drain.join();
     let _ = planner_thread.join();
-    let (link, summary) = match joined {
-        Ok(r) => r.context("control loop")?,
-        Err(_) => anyhow::bail!("the real-time thread panicked"),
+    let (link, summary) = match finished {
+        Some((link, summary)) => (link.context("control loop")?, summary),
+        None => anyhow::bail!("the real-time thread panicked"),
     };
     let rt = &summary.rt;
     for failure in &rt.failures {
         tracing::warn!("real time: {failure}");
     }
     println!(
-        "run: {} ticks, {} overruns, {} telemetry records dropped; PREEMPT_RT {}, SCHED_FIFO {:?}, memory locked {}, cpu {:?}, idle states held {}; fault {:?}",
+        "run: {} ticks, {} overruns, {} telemetry records dropped; PREEMPT_RT {}, SCHED_FIFO {:?}, memory locked {}, cpu {:?}, idle states held {}; re-armed {} times; fault {:?}",
         summary.ticks,
         summary.overruns,
         ring_stats.dropped(),
@@ -115,6 +109,7 @@ pub fn run(cfg: &ControllerConfig, args: RunArgs) -> anyhow::Result<()> {
         rt.memory_locked,
         rt.cpu,
         rt.idle_states_held,
+        rearms,
         summary.fault
     );
     if let Ok(d) = drained {

@@ -172,6 +172,21 @@ impl PlanHandoff {
         unsafe { &*self.cell(slot).get() }
     }
 
+    /// For a new executor, once the one before it is gone (its thread joined): waits up to
+    /// `patience` for the worker to finish a request still out, then drops any outcome, so
+    /// that the handoff is `Idle`. False if the worker kept the request.
+    pub fn reclaim(&self, patience: std::time::Duration) -> bool {
+        let until = std::time::Instant::now() + patience;
+        while self.phase() == Phase::Requested {
+            if std::time::Instant::now() > until {
+                return false;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        let _ = self.take_outcome();
+        self.phase() == Phase::Idle
+    }
+
     // ----- worker side -----
 
     /// Worker: if a request is out, calls `plan` with it and the buffer it names, stores the

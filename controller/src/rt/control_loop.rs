@@ -27,7 +27,7 @@ use lava_config::ControllerConfig;
 use lava_msg::operator::OperatorCommand;
 use lava_msg::ports::{self, PortOpenError};
 use lava_msg::{FaultCode, PrimitiveCommand};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -72,12 +72,12 @@ pub struct LoopParts {
     pub core: TickCore,
     /// The configuration.
     pub cfg: ControllerConfig,
-    /// Where tick records go.
-    pub ring: RingProducer<TickRecord, RING_TICKS>,
     /// Set to end the loop.
     pub stop: Arc<AtomicBool>,
     /// Set by the loop once the link is open and ticks begin.
     pub started: Arc<AtomicBool>,
+    /// The safety filter's fault code, stored by every tick (for the supervisor).
+    pub fault: Arc<AtomicU32>,
     /// The command service's name.
     pub command_service: String,
     /// The operator command service's name.
@@ -86,14 +86,18 @@ pub struct LoopParts {
     pub require_rt: bool,
 }
 
-/// Runs the loop on the calling thread until `stop` is set; returns the link for closing.
-pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStartError> {
+/// Runs the loop on the calling thread until `stop` is set, pushing one record per tick to
+/// `ring` (borrowed, so that a next loop can have it); returns the link for closing.
+pub fn run(
+    parts: LoopParts,
+    ring: &mut RingProducer<TickRecord, RING_TICKS>,
+) -> Result<(RobotLink, LoopSummary), ControlLoopStartError> {
     let LoopParts {
         mut core,
         cfg,
-        mut ring,
         stop,
         started,
+        fault: shared_fault,
         command_service,
         operator_service,
         require_rt,
@@ -125,6 +129,7 @@ pub fn run(parts: LoopParts) -> Result<(RobotLink, LoopSummary), ControlLoopStar
         }
         k = k.saturating_add(behind).saturating_add(1);
         let record = tick.tick(&mut link.rtde, &mut core, &mut commands, deadline, woke);
+        shared_fault.store(core.filter.fault() as u32, Ordering::Relaxed);
         ring.push(record);
     }
     let fault = core.filter.fault();

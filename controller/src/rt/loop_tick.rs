@@ -10,7 +10,8 @@
 //! (the robot's own watchdog stops the program by then anyway).
 //!
 //! Operator commands ([`CommandPorts`]): pause and resume go to the executor, stop starts a
-//! controlled stop (`OperatorStop`); each is acted on once, by its sequence number.
+//! controlled stop (`OperatorStop`); each is acted on once, by its sequence number. Unlock
+//! is not the tick's: `lava-controller run`'s supervisor ([`crate::supervisor`]) handles it.
 //!
 //! Invariant: a tick allocates nothing, takes no lock, logs nothing, makes no system call
 //! but the RTDE send/recv, the iceoryx2 receive and the clock, and cannot panic.
@@ -207,7 +208,9 @@ impl LoopTick {
             Some(OperatorAction::Pause) => core.executor.set_paused(true),
             Some(OperatorAction::Resume) => core.executor.set_paused(false),
             Some(OperatorAction::Stop) => core.filter.stop_controlled(FaultCode::OperatorStop),
-            None => {}
+            // Recovery is the supervisor's (off this thread: it ends this loop and starts
+            // a new one); an unknown action does nothing.
+            Some(OperatorAction::Unlock) | None => {}
         }
     }
 

@@ -29,6 +29,8 @@ pub enum VisionState {
     BowlDone = 7,
     /// "Ask before each bite": a proposed bite waits for the operator's approval.
     AwaitingApproval = 8,
+    /// Waiting for the operator to start a meal (`lava-vision run --wait-for-start`).
+    WaitingForStart = 9,
 }
 
 impl VisionState {
@@ -45,6 +47,7 @@ impl VisionState {
             ControllerFaulted,
             BowlDone,
             AwaitingApproval,
+            WaitingForStart,
         ]
         .into_iter()
         .find(|s| *s as u32 == v)
@@ -62,6 +65,7 @@ impl VisionState {
             VisionState::ControllerFaulted => "controller_faulted",
             VisionState::BowlDone => "bowl_done",
             VisionState::AwaitingApproval => "awaiting_approval",
+            VisionState::WaitingForStart => "waiting_for_start",
         }
     }
 }

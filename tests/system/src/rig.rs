@@ -81,20 +81,35 @@ impl Rig {
     pub fn restart_and_carry_out_next(&mut self) -> ControllerProcess {
         let mut watch = Watch::new(&self.prefix);
         let again = ControllerProcess::start(self.sim.host, &self.prefix, "");
+        Rig::carry_out_next_on(&mut self.publisher, &mut watch, &again);
+        again
+    }
+
+    /// Waits until the (re-armed) controller holds at the observation pose, then checks that
+    /// the next command is carried out.
+    pub fn carry_out_next(&mut self) {
+        Rig::carry_out_next_on(&mut self.publisher, &mut self.watch, &self.ctl);
+    }
+
+    fn carry_out_next_on(
+        publisher: &mut PublisherProcess,
+        watch: &mut Watch,
+        ctl: &ControllerProcess,
+    ) {
         assert!(
             watch.until(Duration::from_secs(30), |s| s.state
-                == S::WaitCommand as u32),
-            "the restarted controller never waited: {watch:?}\n{}",
-            again.log_text()
+                == S::WaitCommand as u32
+                && s.fault == 0),
+            "the controller never waited again: {watch:?}\n{}",
+            ctl.log_text()
         );
-        let seq = self.publisher.send(DIRECT, [0.03, 0.0, 0.0]);
+        let seq = publisher.send(DIRECT, [0.03, 0.0, 0.0]);
         assert!(
             watch.until(Duration::from_secs(90), |s| s.last_finished == seq
                 && s.state == S::WaitCommand as u32),
             "the next command was not carried out: {watch:?}\n{}",
-            again.log_text()
+            ctl.log_text()
         );
-        again
     }
 
     /// True when the simulator runs no program.

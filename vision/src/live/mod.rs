@@ -7,7 +7,11 @@
 //! capture time and the bowl pose it saw, logs the decision as one JSON line on stdout, and
 //! waits until the controller reports that command finished (or refused). Meanwhile it
 //! publishes heartbeats. A bowl judged clear gets `BowlDone`, and the loop ends once the
-//! controller has taken it.
+//! controller has taken it; with [`LiveOptions::wait_for_start`] it instead waits for the
+//! operator's start (the panel's Start button) before the first meal and after each bowl.
+//! A command cut short by a controller fault (a protective stop, then the operator's unlock,
+//! or a restarted controller) is given up once the controller waits at the observation pose
+//! again, and vision decides anew.
 //!
 //! Owns [`run`], [`LiveOptions`], [`LiveSummary`] and [`LiveError`]; [`arm_watch`] owns what is
 //! known of the arm. Invariants: at most one command is out at a time; a command's sequence
@@ -71,6 +75,9 @@ pub struct LiveOptions {
     pub timing: LoopParams,
     /// A simulator's dashboard that turns the bowl when a decision asks a person to.
     pub turn_bowl_dashboard: Option<std::net::Ipv4Addr>,
+    /// Wait for the operator's start (the panel) before each meal, and keep running after a
+    /// bowl is done (false: start at once, end when the bowl is done).
+    pub wait_for_start: bool,
 }
 
 /// What a run did.
@@ -84,8 +91,10 @@ pub struct LiveSummary {
     pub decisions: u64,
     /// Frames that gave no decision.
     pub errors: u64,
-    /// Whether the bowl was declared clear and the controller took it.
+    /// Whether a bowl was declared clear and the controller took it.
     pub bowl_done: bool,
+    /// Meals the operator started (`wait_for_start`).
+    pub meals_started: u64,
 }
 
 /// The command that is out.
@@ -94,6 +103,10 @@ struct Pending {
     sequence: u64,
     bowl_done: bool,
     turn_bowl: Option<f32>,
+    /// The controller faulted (or went silent) while it was out: once the controller waits
+    /// at the observation pose again (re-armed or restarted) without having finished it,
+    /// the command was cut short and is given up.
+    interrupted: bool,
 }
 
 struct Ports {
@@ -148,6 +161,10 @@ struct Live<'a> {
     operator: OperatorState,
     proposal: Option<Proposal>,
     proposals: u64,
+    meal_started: bool,
+    last_start: u64,
+    meals_started: u64,
+    bowls_done: u64,
 }
 
 fn nanos(d: Duration) -> u64 {
@@ -193,6 +210,10 @@ pub fn run(
         operator: OperatorState::default(),
         proposal: None,
         proposals: 0,
+        meal_started: false,
+        last_start: 0,
+        meals_started: 0,
+        bowls_done: 0,
     };
     let deadline = live
         .opts
@@ -214,7 +235,8 @@ pub fn run(
         bad_frames: s.bad_frames,
         decisions: s.decisions,
         errors: s.errors,
-        bowl_done: s.state == VisionState::BowlDone as u32,
+        bowl_done: live.bowls_done > 0,
+        meals_started: live.meals_started,
     })
 }
 
@@ -229,10 +251,32 @@ impl Live<'_> {
         if state == VisionState::Deciding {
             self.try_decide(now);
         }
-        let over = state == VisionState::BowlDone
+        if state == VisionState::BowlDone {
+            self.bowls_done += 1;
+        }
+        let mut over = state == VisionState::BowlDone
             || (self.source_ended && self.pending.is_none() && self.newest.is_none());
+        if state == VisionState::BowlDone && self.opts.wait_for_start {
+            tracing::info!("bowl done: waiting for the operator to start the next meal");
+            self.meal_started = false;
+            over = self.source_ended;
+        }
         self.set_state(state, now);
         over
+    }
+
+    /// With `wait_for_start`: begins a meal when the operator's start is new.
+    fn take_start(&mut self) {
+        if !self.opts.wait_for_start || self.operator.start_meal <= self.last_start {
+            return;
+        }
+        self.last_start = self.operator.start_meal;
+        if !self.meal_started {
+            self.meal_started = true;
+            self.meals_started += 1;
+            self.pipeline.new_bowl();
+            tracing::info!(meal = self.meals_started, "the operator started a meal");
+        }
     }
 
     fn read_requests(&mut self) {
@@ -249,6 +293,7 @@ impl Live<'_> {
         if !self.operator.asks() {
             self.proposal = None;
         }
+        self.take_start();
     }
 
     /// Whether a bite waits for approval and needs no fresh look yet (re-decided once a
@@ -327,6 +372,7 @@ impl Live<'_> {
         let t = self.opts.timing;
         let since_status = now.saturating_sub(self.last_status_ns);
         if self.watch.latest().is_none() || since_status > nanos(t.status_lost_after) {
+            self.interrupt_pending();
             return if self.watch.latest().is_none()
                 && now - self.started_ns < nanos(t.status_lost_after)
             {
@@ -337,6 +383,7 @@ impl Live<'_> {
         }
         let phase = self.watch.phase();
         if let ArmPhase::Faulted(code) = phase {
+            self.interrupt_pending();
             self.warn_once(&format!(
                 "the controller is faulted (fault {code}): not deciding"
             ));
@@ -352,6 +399,12 @@ impl Live<'_> {
                 if let Some(angle) = p.turn_bowl {
                     self.turn_bowl(angle);
                 }
+            } else if p.interrupted && matches!(phase, ArmPhase::Waiting { .. }) {
+                tracing::warn!(
+                    sequence = p.sequence,
+                    "the command was cut short by a controller fault; the controller waits at the observation pose again: deciding anew"
+                );
+                self.pending = None;
             } else if latest.last_refused == p.sequence {
                 tracing::warn!(
                     sequence = p.sequence,
@@ -377,6 +430,9 @@ impl Live<'_> {
             ));
             return VisionState::CameraLost;
         }
+        if self.opts.wait_for_start && !self.meal_started {
+            return VisionState::WaitingForStart;
+        }
         match phase {
             ArmPhase::Waiting { .. } | ArmPhase::Done { .. } if self.awaiting_approval(now) => {
                 VisionState::AwaitingApproval
@@ -387,6 +443,13 @@ impl Live<'_> {
                 VisionState::Deciding
             }
             _ => VisionState::WaitingForArm,
+        }
+    }
+
+    /// Marks the command that is out as met by a fault.
+    fn interrupt_pending(&mut self) {
+        if let Some(p) = self.pending.as_mut() {
+            p.interrupted = true;
         }
     }
 
@@ -448,6 +511,7 @@ impl Live<'_> {
                     sequence,
                     bowl_done: cmd.kind == lava_msg::CommandKind::BowlDone as u32,
                     turn_bowl: outcome.decision.turn_bowl,
+                    interrupted: false,
                 });
                 self.status.decisions += 1;
                 self.status.last_command = sequence;

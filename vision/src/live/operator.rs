@@ -21,6 +21,8 @@ pub struct OperatorState {
     pub mode: BiteMode,
     /// The newest proposal id the operator approved (0 = none).
     pub approved: u64,
+    /// The newest meal start the operator asked for (a sequence; 0 = none).
+    pub start_meal: u64,
     last_pick: u64,
 }
 
@@ -29,6 +31,7 @@ impl Default for OperatorState {
         OperatorState {
             mode: BiteMode::Autonomous,
             approved: 0,
+            start_meal: 0,
             last_pick: 0,
         }
     }
@@ -41,6 +44,7 @@ impl OperatorState {
             self.mode = mode;
         }
         self.approved = self.approved.max(r.approve);
+        self.start_meal = self.start_meal.max(r.start_meal);
         let new_pick = r.has_pick == 1
             && r.pick_sequence > self.last_pick
             && r.pick_u.is_finite()
