@@ -1,14 +1,17 @@
 //! The operator panel in headless Chromium against a real meal: `lava-sim` (tofu-4, camera
 //! and truth over iceoryx2), `lava-controller run`, `lava-vision run` and `lava-panel`.
 //!
-//! The page loads and shows live frames and the controller's state; the Pause button (a
-//! real mouse click) makes the controller finish its primitive and hold at the observation
-//! pose, and vision starts nothing while paused; tapping a chunk in the live image and
-//! switching to "ask before each bite": vision proposes that chunk and the controller gets
-//! nothing until Enter approves it; Space resumes; Escape stops the arm (a
-//! controlled stop, fault OperatorStop shown in words) with 0 limit violations counted by
-//! the simulator; on a tablet-size viewport the controls are on screen; one-switch scanning
-//! presses the highlighted control. Screenshots go to `controller/panel/screenshots/`. The frame capture ->
+//! The page loads and shows live frames and the controller's state; vision (run with
+//! `--wait-for-start`) does nothing until the page's Start (key M) starts the meal; the Pause
+//! button (a real mouse click) makes the controller finish its primitive and hold at the
+//! observation pose, and vision starts nothing while paused; tapping a chunk in the live
+//! image and switching to "ask before each bite": vision proposes that chunk and the
+//! controller gets nothing until Enter approves it; Space resumes; a protective stop while
+//! the arm moves shows in words with an Unlock button, whose dialog's Cancel changes nothing
+//! and whose "Yes" unlocks: the same controller arms again and the meal goes on; Escape
+//! stops the arm (a controlled stop, fault OperatorStop shown in words) with 0 limit
+//! violations counted by the simulator; on a tablet-size viewport the controls are on
+//! screen; one-switch scanning presses the highlighted control. Screenshots go to `controller/panel/screenshots/`. The frame capture ->
 //! drawn-on-the-page latency measured in the page is printed and, under `scripts/bench`
 //! (`$LAVA_BENCH_DIR`), written as `panel.json`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -132,7 +135,8 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
             "--service-prefix",
             &prefix,
             "--seconds",
-            "300",
+            "400",
+            "--wait-for-start",
         ],
     );
     let panel = PanelProcess::start(&[
@@ -162,6 +166,28 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
     let shots = screenshots();
     b.screenshot_png(&shots.join("panel-live.png")).unwrap();
     let (cpu0, wall0) = (panel.cpu_seconds().unwrap(), std::time::Instant::now());
+
+    // Nothing happens until the operator starts the meal.
+    assert!(
+        b.wait_for(
+            "!document.getElementById('start').hidden",
+            Duration::from_secs(60)
+        )
+        .unwrap(),
+        "no Start button: {:?}\nvision:\n{}",
+        b.evaluate("JSON.stringify(window.lava.last)").ok(),
+        vision.log_text()
+    );
+    std::thread::sleep(Duration::from_secs(2));
+    watch.poll();
+    let st = watch.last.unwrap();
+    assert_eq!(
+        (st.executing, st.last_finished),
+        (0, 0),
+        "a bite before the start"
+    );
+    assert!(vision.decisions().is_empty(), "a decision before the start");
+    b.key("m").unwrap();
 
     // Pause while the arm is busy with a bite.
     assert!(
@@ -255,8 +281,59 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
         "the target {got:?} is not the chosen chunk {want:?} ({off:.3} m)"
     );
 
-    // Autonomous again; once the arm moves, Escape stops it.
+    // Autonomous again. A protective stop while the arm moves: the page says so and offers
+    // Unlock, which asks first; Cancel changes nothing, "Yes" unlocks and the meal goes on.
     b.key("a").unwrap();
+    assert!(b
+        .wait_for("window.lava.last.ask === false", Duration::from_secs(5))
+        .unwrap());
+    let cut_short = watch.last.unwrap().executing;
+    let pid = controller.pid();
+    sim.dashboard("sim protective stop");
+    assert!(
+        watch.until(Duration::from_secs(5), |s| s.fault
+            == FaultCode::ProtectiveStop as u32),
+        "no protective stop: {watch:?}"
+    );
+    assert!(b
+        .wait_for(
+            "!document.getElementById('unlock').hidden && document.getElementById('fault').textContent.includes('Protective stop')",
+            Duration::from_secs(5)
+        )
+        .unwrap());
+    let dialog_open = "document.getElementById('confirm-unlock').open";
+    b.key("u").unwrap();
+    assert!(b.wait_for(dialog_open, Duration::from_secs(5)).unwrap());
+    click(&mut b, "confirm-no");
+    assert!(b
+        .wait_for(&format!("!{dialog_open}"), Duration::from_secs(5))
+        .unwrap());
+    std::thread::sleep(Duration::from_millis(500));
+    watch.poll();
+    assert_eq!(
+        watch.last.unwrap().fault,
+        FaultCode::ProtectiveStop as u32,
+        "Cancel unlocked"
+    );
+    click(&mut b, "unlock");
+    assert!(b.wait_for(dialog_open, Duration::from_secs(5)).unwrap());
+    b.screenshot_png(&shots.join("panel-unlock.png")).unwrap();
+    click(&mut b, "confirm-yes");
+    assert!(
+        watch.until(Duration::from_secs(30), |s| s.fault == 0
+            && s.state == S::WaitCommand as u32),
+        "not armed again after the unlock: {watch:?}\n{}",
+        controller.log_text()
+    );
+    assert_eq!(controller.pid(), pid);
+    assert!(
+        watch.until(Duration::from_secs(120), |s| MOVING.contains(&s.state)
+            && s.executing > cut_short),
+        "the meal did not go on after the unlock: {watch:?}\nvision:\n{}",
+        vision.log_text()
+    );
+
+    // Once the arm moves, Escape stops it.
     b.key("Escape").unwrap();
     assert!(
         watch.until(Duration::from_secs(5), |s| s.state == S::Faulted as u32
