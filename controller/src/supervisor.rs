@@ -252,10 +252,7 @@ impl Supervisor {
     /// ended it already after a protective stop). Returns the ring.
     fn end_loop(&mut self, close_program: bool) -> Option<RingProducer<TickRecord, RING_TICKS>> {
         self.running.stop.store(true, Ordering::SeqCst);
-        let (result, ring) = match wait_for(&mut self.running) {
-            Some(r) => r,
-            None => return None,
-        };
+        let (result, ring) = wait_for(&mut self.running)?;
         if let Ok((link, summary)) = result {
             self.earlier = add(&self.earlier, &summary);
             if close_program {

@@ -1,10 +1,11 @@
 //! `lava-panel`: the operator panel, a separate process so that nothing on the web side can
 //! touch the 500 Hz loop. It serves one local page (assets embedded) that shows the live
 //! camera, vision's last decision drawn over its frame, the controller's state as a timeline,
-//! vision's state and the meal's tally, and lets a person pause, resume and stop a meal
-//! (typed iceoryx2 messages to `lava-controller`: [`lava_msg::operator::OperatorCommand`]),
-//! choose the next piece by tapping it, and switch to "ask before each bite" and approve each
-//! proposed bite (to `lava-vision`: [`lava_msg::operator::VisionRequest`]).
+//! vision's state and the meal's tally, and lets a person pause, resume and stop a meal and
+//! unlock after a protective or operator stop, with a confirmation (typed iceoryx2 messages
+//! to `lava-controller`: [`lava_msg::operator::OperatorCommand`]), start a meal, choose the
+//! next piece by tapping it, and switch to "ask before each bite" and approve each proposed
+//! bite (to `lava-vision`: [`lava_msg::operator::VisionRequest`]).
 //!
 //! Binds 127.0.0.1:8088 by default. Any other address needs `--token-file`: control requests
 //! then carry that token (`X-Lava-Token`), and a page without it is read-only. Prints

@@ -119,6 +119,27 @@ impl SimProcess {
             .and_then(|v| v.parse().ok())
             .unwrap_or_else(|| panic!("no {key} in {stats:?}"))
     }
+
+    /// The servo-target count once it has not changed for 200 ms (waiting at most 3 s).
+    /// A stop seen in the controller's status can come from the very tick that sent the last
+    /// target, still on its way to the simulator: it is counted here, before a test checks
+    /// that nothing follows. A stream that goes on never settles and fails that check.
+    pub fn settled_targets(&self) -> u64 {
+        let deadline = Instant::now() + Duration::from_secs(3);
+        let mut last = self.stat("targets");
+        let mut since = Instant::now();
+        while Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(20));
+            let now = self.stat("targets");
+            if now != last {
+                last = now;
+                since = Instant::now();
+            } else if since.elapsed() >= Duration::from_millis(200) {
+                break;
+            }
+        }
+        last
+    }
 }
 
 impl Drop for SimProcess {

@@ -142,7 +142,7 @@ fn a_protective_stop_mid_trajectory_stops_and_never_resumes() {
         s.watch
     );
     let safe = injected.elapsed().as_secs_f64();
-    let targets = s.sim.stat("targets");
+    let targets = s.sim.settled_targets();
     s.sim.dashboard("unlock protective stop");
     std::thread::sleep(Duration::from_secs(1));
     s.watch.poll();

@@ -47,7 +47,7 @@ fn signal_to_controller(signal: i32, name: &'static str, octet: u8) {
         "the control program still runs: {}",
         r.sim.dashboard("programState")
     );
-    let targets = r.sim.stat("targets");
+    let targets = r.sim.settled_targets();
     std::thread::sleep(Duration::from_millis(300));
     assert_eq!(r.sim.stat("targets"), targets, "targets after exit");
     let violations = r.sim.stat("violations");
@@ -136,7 +136,7 @@ fn the_program_stopped_from_the_pendant_mid_primitive_is_a_fault() {
         r.watch
     );
     let safe = injected.elapsed().as_secs_f64();
-    let targets = r.sim.stat("targets");
+    let targets = r.sim.settled_targets();
     std::thread::sleep(Duration::from_millis(500));
     r.watch.poll();
     assert_eq!(r.watch.last.unwrap().state, S::Faulted as u32);
@@ -399,7 +399,7 @@ fn state_stream_fault(
     );
     let safe = injected.elapsed().as_secs_f64();
     r.sim.dashboard("sim resume state");
-    let targets = r.sim.stat("targets");
+    let targets = r.sim.settled_targets();
     std::thread::sleep(Duration::from_millis(500));
     r.watch.poll();
     assert_eq!(r.watch.last.unwrap().state, S::Faulted as u32, "resumed");

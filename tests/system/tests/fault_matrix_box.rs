@@ -147,7 +147,7 @@ fn a_cpu_hog_longer_than_the_watchdog_stops_the_arm_and_latches() {
     assert_eq!(fault, FaultCode::RobotNotRunning as u32);
     assert!(r.sim.stat("watchdog_stops") >= 1);
     assert!(r.program_stopped());
-    let targets = r.sim.stat("targets");
+    let targets = r.sim.settled_targets();
     std::thread::sleep(Duration::from_millis(500));
     assert_eq!(r.sim.stat("targets"), targets, "streamed after the fault");
     let violations = r.sim.stat("violations");
@@ -185,7 +185,7 @@ fn after_an_emergency_stop_the_operator_recovers_and_the_meal_goes_on() {
     );
     let safe = injected.elapsed().as_secs_f64();
     assert!(r.program_stopped());
-    let targets = r.sim.stat("targets");
+    let targets = r.sim.settled_targets();
     std::thread::sleep(Duration::from_millis(500));
     assert_eq!(r.sim.stat("targets"), targets, "streamed after the stop");
     assert!(

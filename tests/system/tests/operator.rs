@@ -132,7 +132,7 @@ fn stop_mid_primitive_is_a_controlled_stop_and_latches() {
         r.watch,
         r.ctl.log_text()
     );
-    let targets = r.sim.stat("targets");
+    let targets = r.sim.settled_targets();
     std::thread::sleep(Duration::from_millis(500));
     assert_eq!(r.sim.stat("targets"), targets, "streamed after the stop");
     assert_eq!(r.sim.stat("violations"), 0);

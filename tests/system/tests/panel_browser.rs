@@ -340,7 +340,7 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
             && s.fault == FaultCode::OperatorStop as u32),
         "Escape did not stop the arm: {watch:?}"
     );
-    let targets = sim.stat("targets");
+    let targets = sim.settled_targets();
     std::thread::sleep(Duration::from_millis(500));
     assert_eq!(sim.stat("targets"), targets, "streamed after the stop");
     assert_eq!(sim.stat("violations"), 0);
