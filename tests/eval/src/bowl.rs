@@ -98,6 +98,8 @@ pub struct Context {
     pub world: WorldConfig,
     /// Budget and pacing.
     pub eval: EvalConfig,
+    /// Where to write a decision picture per attempt, if anywhere.
+    pub overlays: Option<std::path::PathBuf>,
 }
 
 /// Refusals in a row after which the bowl ends: the policy keeps asking for a plan the
@@ -174,6 +176,18 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                 };
                 match p.decide(&view) {
                     Ok(o) => {
+                        if let Some(dir) = &ctx.overlays {
+                            let path = dir.join(format!(
+                                "{}-{}-{}-{:03}.png",
+                                task.setup.name,
+                                task.bowl,
+                                task.policy.name(),
+                                decisions
+                            ));
+                            if let Err(e) = p.write_overlay(&path, &view, &o) {
+                                tracing::warn!("{e}");
+                            }
+                        }
                         sequence = sequence.max(st.last_refused).max(st.last_finished) + 1;
                         let mut cmd = o.command(sequence, now);
                         cmd.header.publish_ns = now + latency_ns;

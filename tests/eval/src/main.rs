@@ -125,6 +125,10 @@ struct RunArgs {
     /// Do not show a progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Write vision's decision picture of every attempt here
+    /// (`SETUP-BOWL-POLICY-ATTEMPT.png`): where a bowl was not cleared, what vision saw.
+    #[arg(long)]
+    overlays: Option<PathBuf>,
 }
 
 fn main() -> anyhow::Result<()> {
@@ -229,6 +233,11 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         seed: args.seed,
     };
     let todo = tasks(&sweep, shard);
+    let overlays = args.overlays.clone();
+    if let Some(dir) = &overlays {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("creating the overlays folder {}", dir.display()))?;
+    }
     let workcell =
         lava_config::from_file_or_default::<lava_config::WorkcellFile>(args.workcell.as_deref())?;
     let controller = lava_config::load_controller(args.controller.as_deref(), &workcell)?;
@@ -268,6 +277,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         for _ in 0..args.jobs.max(1) {
             let tx = tx.clone();
             let (rt, models, todo, next) = (&rt, &models, &todo, &next);
+            let overlays = &overlays;
             let (library, controller, world, vision, workcell) =
                 (&library, &controller, &world, &vision, &workcell);
             scope.spawn(move || {
@@ -285,6 +295,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
                     sim: lava_config::SimConfig::default(),
                     world: world.clone(),
                     eval,
+                    overlays: overlays.clone(),
                 };
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);

@@ -138,3 +138,28 @@ fn tilting_a_full_spoon_spills() {
         "tilting did not spill: before {t:?}, after {after:?}"
     );
 }
+
+#[test]
+fn the_floor_is_curved_by_its_sag_and_the_food_rests_on_it() {
+    let lowest = |sag: f64| {
+        let mut cfg = WorldConfig::default();
+        cfg.food.kind = FoodKind::Cereal;
+        cfg.food.depth = 0.02;
+        cfg.floor_sag = sag;
+        let mut w = BowlWorld::new(&cfg).unwrap();
+        w.settle(500);
+        assert_conserved(&w.tally());
+        w.lowest_food()
+    };
+    let flat = lowest(0.0);
+    let curved = lowest(0.006);
+    let radius = WorldConfig::default().food.particle_radius;
+    assert!(
+        (flat - radius).abs() < 0.002,
+        "on a flat floor the lowest grain's centre is one radius up: {flat:.4} m"
+    );
+    assert!(
+        curved < flat - 0.003,
+        "on a floor sagging 6 mm the lowest grain rests lower: {curved:.4} m vs {flat:.4} m"
+    );
+}

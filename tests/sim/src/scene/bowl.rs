@@ -1,8 +1,10 @@
 //! The bowl and the table as fixed colliders, and the bowl's inner volume for measurements.
 //!
-//! Owns [`BowlBody`]. Invariants: the bowl is a flat floor disc plus a ring of `SEGMENTS`
-//! slabs tilted outward along the wall's flare, each at least `bowl.wall` thick so that food
-//! cannot tunnel through it in one step; the table is a large slab whose top is the bowl's
+//! Owns [`BowlBody`]. Invariants: the bowl's floor is a shallow cone of `SEGMENTS` slabs, its
+//! centre `[physics] floor_sag` below its edge (a real bowl's curved bottom: loose food left at
+//! the edge of the floor rolls back to the middle), over a flat disc at the cone's lowest point,
+//! plus a ring of `SEGMENTS` slabs tilted outward along the wall's flare, each at least
+//! `bowl.wall` thick so that food cannot tunnel through it in one step; the table is a large slab whose top is the bowl's
 //! outer bottom.
 
 use crate::scene::convert::to_pose;
@@ -34,8 +36,13 @@ pub fn bowl_pose(cfg: &BowlConfig, offset: [f64; 2]) -> Isometry3<f64> {
 }
 
 impl BowlBody {
-    /// Inserts the table and the bowl at `pose`.
-    pub fn insert(world: &mut PhysicsWorld, cfg: &BowlConfig, pose: Isometry3<f64>) -> BowlBody {
+    /// Inserts the table and the bowl at `pose`, its floor's centre `sag` below its edge.
+    pub fn insert(
+        world: &mut PhysicsWorld,
+        cfg: &BowlConfig,
+        pose: Isometry3<f64>,
+        sag: f64,
+    ) -> BowlBody {
         let w = cfg.wall;
         let table_top = pose * Point3::new(0.0, 0.0, -w);
         let table = Isometry3::translation(table_top.x, table_top.y, table_top.z - 0.02);
@@ -46,7 +53,7 @@ impl BowlBody {
         let handle = world.insert_body(RigidBodyBuilder::fixed().pose(to_pose(&pose)));
         // Floor: a disc (parry cylinders are along y: turn it to z).
         let floor = Isometry3::from_parts(
-            Translation3::new(0.0, 0.0, -w / 2.0),
+            Translation3::new(0.0, 0.0, -w / 2.0 - sag),
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
         );
         world.insert_collider(
@@ -55,6 +62,35 @@ impl BowlBody {
                 .friction(0.5),
             Some(handle),
         );
+        if sag > 0.0 {
+            // The curved bottom: a shallow cone of slabs from the floor's edge (z = 0) down to
+            // `sag` at the centre; each slab covers its sector from the centre outward.
+            let tilt = sag.atan2(cfg.floor_radius);
+            let half_len = 0.5 * (cfg.floor_radius * cfg.floor_radius + sag * sag).sqrt();
+            let half_width =
+                cfg.floor_radius * (std::f64::consts::PI / SEGMENTS as f64).tan() * 1.1;
+            for i in 0..SEGMENTS {
+                let theta = i as f64 * std::f64::consts::TAU / SEGMENTS as f64;
+                // Tilted about the tangent so that the slab rises outward.
+                let rot = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta)
+                    * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -tilt);
+                let top_mid = Vector3::new(
+                    0.5 * cfg.floor_radius * theta.cos(),
+                    0.5 * cfg.floor_radius * theta.sin(),
+                    -0.5 * sag,
+                );
+                let centre = top_mid - rot * Vector3::z() * (w / 2.0);
+                world.insert_collider(
+                    ColliderBuilder::cuboid(half_len as f32, half_width as f32, (w / 2.0) as f32)
+                        .position(to_pose(&Isometry3::from_parts(
+                            Translation3::from(centre),
+                            rot,
+                        )))
+                        .friction(0.5),
+                    Some(handle),
+                );
+            }
+        }
         let flare = (cfg.rim_radius - cfg.floor_radius).atan2(cfg.depth);
         let slant = (cfg.depth * cfg.depth + (cfg.rim_radius - cfg.floor_radius).powi(2)).sqrt();
         let mid_r = 0.5 * (cfg.floor_radius + cfg.rim_radius);

@@ -69,7 +69,12 @@ impl BowlWorld {
         physics.gravity = Vector::new(0.0, 0.0, -9.81);
         physics.integration_parameters =
             tolerances::integration_parameters(cfg.dt, cfg.solver_iterations);
-        let bowl = BowlBody::insert(&mut physics, &cfg.bowl, bowl_pose(&cfg.bowl, offset));
+        let bowl = BowlBody::insert(
+            &mut physics,
+            &cfg.bowl,
+            bowl_pose(&cfg.bowl, offset),
+            cfg.floor_sag,
+        );
         let spawned = food::spawn(&mut physics, &bowl, &cfg.food)?;
         // The spoon starts well above the bowl, tip down.
         let park = bowl.pose
