@@ -13,6 +13,7 @@
 //! - [`decisions`]: vision's decisions against the truth's, frame by frame;
 //! - [`grid`]: the tasks of a sweep, seeds and shards;
 //! - [`results`]: rows to CSV, the summary per set-up and policy, merging shards;
+//! - [`run_info`]: how a results folder was produced (`run.json`), for a merge's report;
 //! - [`plots`], [`report`]: the paper's bar plots and `report.md`.
 
 pub mod bowl;
@@ -23,6 +24,7 @@ pub mod plots;
 pub mod report;
 pub mod results;
 pub mod rig;
+pub mod run_info;
 pub mod setup;
 pub mod truth;
 pub mod watch;

@@ -179,13 +179,8 @@ fn main() -> anyhow::Result<()> {
         }
         Command::Merge { dirs, out } => {
             let rows = lava_eval::results::merge(&dirs)?;
-            let info = RunInfo {
-                command: std::env::args().collect::<Vec<_>>().join(" "),
-                seed: rows.first().map_or(0, |r| r.seed),
-                wall_s: 0.0,
-                jobs: 0,
-                success: lava_config::WorldConfig::default().success,
-            };
+            let command = std::env::args().collect::<Vec<_>>().join(" ");
+            let info = lava_eval::run_info::merged_info(&dirs, command)?;
             write_all(&out, &rows, &info)?;
             println!("merged {} bowls into {}", rows.len(), out.display());
             Ok(())
@@ -195,6 +190,7 @@ fn main() -> anyhow::Result<()> {
 
 fn write_all(out: &Path, rows: &[BowlRow], info: &RunInfo) -> anyhow::Result<()> {
     lava_eval::results::write_rows(out, rows)?;
+    lava_eval::run_info::write_run_info(out, info)?;
     lava_eval::results::write_summary(out, rows)?;
     let plots = lava_eval::plots::draw_all(out, rows).map_err(|e| anyhow::anyhow!("plots: {e}"))?;
     lava_eval::report::write_report(out, rows, info, &plots)

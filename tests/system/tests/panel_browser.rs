@@ -270,7 +270,23 @@ fn the_panel_shows_the_meal_pauses_resumes_and_stops_the_arm() {
         "the approved bite did not start: {watch:?}\n{}",
         vision.log_text()
     );
-    let last = vision.decisions().last().cloned().unwrap();
+    // Vision logs a decision's line after publishing it and drawing its pictures: wait for
+    // the line of the command the arm now carries out.
+    let approved = watch.last.unwrap().executing;
+    let mut line = None;
+    lava_system_tests::eventually(Duration::from_secs(10), || {
+        line = vision
+            .decisions()
+            .into_iter()
+            .find(|d| d["sequence"].as_u64() == Some(approved));
+        line.is_some()
+    });
+    let last = line.unwrap_or_else(|| {
+        panic!(
+            "no decision line for command {approved}:\n{}",
+            vision.log_text()
+        )
+    });
     assert_eq!(last["pick"], "taken", "{last}");
     let target = &last["target"]["centroid"];
     let want = in_bowl_frame(centre, &last["bowl"]);
