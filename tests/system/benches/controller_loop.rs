@@ -19,8 +19,9 @@
 //! `lava-sim` and `lava-controller`: `cargo build --release -p lava-sim -p lava-controller`).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
 use lava_controller::rt::clock::now_ns;
-use lava_controller::telemetry::csv_row::parse_timing;
 use lava_msg::{ports, service, ControllerState as S, Header, PrimitiveCommand};
 use lava_system_tests::controller::{ControllerProcess, Watch};
 use lava_system_tests::SimProcess;
@@ -88,20 +89,7 @@ fn run_line(ctl: &ControllerProcess) -> String {
 
 /// Runs the controller for `ROUND_TICKS` ticks and returns each tick's wake-up latency (us).
 fn loop_round(sim: &SimProcess, prefix: &str) -> Vec<f64> {
-    let mut watch = Watch::new(prefix);
-    let mut ctl = ControllerProcess::start(sim.host, prefix, RT_CONFIG);
-    assert!(
-        watch.until(Duration::from_secs(30), |s| s.state
-            == S::WaitCommand as u32),
-        "{}",
-        ctl.log_text()
-    );
-    std::thread::sleep(Duration::from_secs_f64(ROUND_TICKS as f64 * 0.002 + 0.5));
-    assert!(ctl.interrupt(Duration::from_secs(60)), "{}", ctl.log_text());
-    let text = std::fs::read_to_string(&ctl.telemetry).unwrap();
-    let rows: Vec<_> = text.lines().filter_map(parse_timing).collect();
-    let tail = rows.len().saturating_sub(ROUND_TICKS);
-    rows[tail..]
+    common::hold_round(sim, prefix, RT_CONFIG, ROUND_TICKS)
         .iter()
         .map(|r| r.woke_ns.saturating_sub(r.scheduled_ns) as f64 / 1e3)
         .collect()

@@ -15,10 +15,9 @@
 //! `cargo build --release --workspace --bins`; Chromium at /usr/bin/chromium).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use lava_controller::telemetry::csv_row::parse_timing;
-use lava_msg::ControllerState as S;
+mod common;
+
 use lava_system_tests::browser::Browser;
-use lava_system_tests::controller::{ControllerProcess, Watch};
 use lava_system_tests::panel::PanelProcess;
 use lava_system_tests::SimProcess;
 use lava_testkit::bench::{percentile, write_report, Measurement};
@@ -75,19 +74,7 @@ fn open_panel() -> PanelOpen {
 }
 
 fn round(sim: &SimProcess) -> Round {
-    let mut watch = Watch::new(PREFIX);
-    let mut ctl = ControllerProcess::start(sim.host, PREFIX, RT_CONFIG);
-    assert!(
-        watch.until(Duration::from_secs(30), |s| s.state
-            == S::WaitCommand as u32),
-        "{}",
-        ctl.log_text()
-    );
-    std::thread::sleep(Duration::from_secs_f64(ROUND_TICKS as f64 * 0.002 + 0.5));
-    assert!(ctl.interrupt(Duration::from_secs(60)), "{}", ctl.log_text());
-    let text = std::fs::read_to_string(&ctl.telemetry).unwrap();
-    let rows: Vec<_> = text.lines().filter_map(parse_timing).collect();
-    let rows = &rows[rows.len().saturating_sub(ROUND_TICKS)..];
+    let rows = common::hold_round(sim, PREFIX, RT_CONFIG, ROUND_TICKS);
     let mut wake: Vec<f64> = rows
         .iter()
         .map(|r| r.woke_ns.saturating_sub(r.scheduled_ns) as f64 / 1e3)
