@@ -155,6 +155,8 @@ pub struct Pipeline {
     deep_since_bowl: u32,
     /// A point the operator chose in the image, for the next wide decision.
     pick: Option<[f32; 2]>,
+    /// The controller's refusals in a row of LAVA's last plans ([`Pipeline::note_refused`]).
+    refused_in_a_row: u32,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -186,6 +188,7 @@ impl Pipeline {
             },
             deep_since_bowl: 0,
             pick: None,
+            refused_in_a_row: 0,
         }
     }
 
@@ -271,7 +274,20 @@ impl Pipeline {
     pub fn new_bowl(&mut self) {
         self.last_bowl = None;
         self.deep_since_bowl = 0;
+        self.refused_in_a_row = 0;
         self.lava_low.new_bowl();
+    }
+
+    /// The controller refused the last command (its plan broke a limit: for some headings
+    /// the arm's wrist cannot follow the stroke). LAVA's next wall-guided scoop or align then
+    /// turns its heading by [`refusal_turn`] instead of asking for the same plan again.
+    pub fn note_refused(&mut self) {
+        self.refused_in_a_row = self.refused_in_a_row.saturating_add(1);
+    }
+
+    /// The controller carried out the last command.
+    pub fn note_done(&mut self) {
+        self.refused_in_a_row = 0;
     }
 
     /// Decides for one frame.
@@ -363,7 +379,7 @@ impl Pipeline {
             };
             pick = picked;
             times.policy_ms += ms(t);
-            (decision, None)
+            (turned(decision, self.refused_in_a_row), None)
         };
         Ok(Outcome {
             decision,
@@ -416,6 +432,32 @@ impl Pipeline {
     }
 }
 
+/// The heading change after `refusals` refusals in a row, rad: 0, then +0.3, -0.3, +0.6,
+/// -0.6, ... (a stroke 0.3 rad off still sweeps a target 4 cm out within the dish's width).
+pub fn refusal_turn(refusals: u32) -> f32 {
+    if refusals == 0 {
+        return 0.0;
+    }
+    let step = 0.3 * refusals.div_ceil(2).min(3) as f32;
+    if refusals % 2 == 1 {
+        step
+    } else {
+        -step
+    }
+}
+
+/// `d` with its heading turned after `refusals` refusals (wall-guided scoops and aligns).
+fn turned(mut d: Decision, refusals: u32) -> Decision {
+    let turn = refusal_turn(refusals);
+    match &mut d.action {
+        Action::WallGuidedScoop { gamma, .. } | Action::Align { gamma, .. } if turn != 0.0 => {
+            *gamma = crate::policy::decide::wrap(*gamma + turn);
+        }
+        _ => {}
+    }
+    d
+}
+
 /// How far from a chunk's centroid (beyond its extent) a chosen point still picks it, m.
 const PICK_SLACK: f32 = 0.01;
 
@@ -455,4 +497,46 @@ fn check_frame(frame: &FrameView) -> Result<Image, DecideError> {
     }
     Image::from_rgb("frame", frame.width, frame.height, frame.rgb.to_vec())
         .map_err(|e| DecideError::Infer(InferError::Frame(e)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refused_headings_turn_one_way_then_the_other_and_stay_bounded() {
+        let turns: Vec<f32> = (0..8).map(refusal_turn).collect();
+        assert_eq!(turns[0], 0.0);
+        assert!((turns[1] - 0.3).abs() < 1e-6 && (turns[2] + 0.3).abs() < 1e-6);
+        assert!((turns[3] - 0.6).abs() < 1e-6 && (turns[4] + 0.6).abs() < 1e-6);
+        assert!(turns.iter().all(|t| t.abs() <= 0.9 + 1e-6));
+        let wgs = Decision {
+            action: Action::WallGuidedScoop {
+                delta: 0.04,
+                gamma: 3.0,
+            },
+            target: None,
+            region: None,
+            why: "",
+            turn_bowl: None,
+        };
+        let Action::WallGuidedScoop { gamma, delta } = turned(wgs, 1).action else {
+            panic!("not a wall-guided scoop");
+        };
+        assert_eq!(delta, 0.04);
+        assert!(gamma > -std::f32::consts::PI && gamma <= std::f32::consts::PI);
+        assert!(
+            (crate::policy::decide::wrap(gamma - 3.3)).abs() < 1e-5,
+            "{gamma}"
+        );
+        let deep = Decision {
+            action: Action::DirectScoop { depth: 0.02 },
+            ..wgs
+        };
+        assert_eq!(
+            turned(deep, 3).action,
+            deep.action,
+            "a direct scoop has no heading"
+        );
+    }
 }

@@ -236,6 +236,9 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
             if st.last_finished >= out.sequence {
                 outstanding = None;
                 refused_in_a_row = 0;
+                if let Some(p) = pipeline.as_mut() {
+                    p.note_done();
+                }
                 let t = rig.world.tally();
                 tracing::debug!(
                     t = rig.time_s(),
@@ -258,6 +261,9 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                 outstanding = None;
                 refused += 1;
                 refused_in_a_row += 1;
+                if let Some(p) = pipeline.as_mut() {
+                    p.note_refused();
+                }
                 if refused_in_a_row >= MAX_REFUSALS_IN_A_ROW {
                     ended = "the controller refused the policy's plan 10 times in a row";
                     break;

@@ -393,6 +393,7 @@ impl Live<'_> {
             let latest = self.watch.latest().copied().unwrap_or_default();
             if latest.last_finished >= p.sequence {
                 self.pending = None;
+                self.pipeline.note_done();
                 if p.bowl_done {
                     return VisionState::BowlDone;
                 }
@@ -413,6 +414,7 @@ impl Live<'_> {
                 );
                 self.status.error = VisionError::Refused as u32;
                 self.pending = None;
+                self.pipeline.note_refused();
             } else {
                 return VisionState::WaitingDone;
             }

@@ -52,6 +52,11 @@
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
 //! missed still hides the floor, and is then scooped like jelly), or h below
 //! `policy.deep_clear_depth` (deep).
+//!
+//! A plan the controller refuses (for some headings the wrist cannot follow the stroke within
+//! the joint-jump limit) is not asked for again as it was: the pipeline
+//! (`Pipeline::note_refused`) turns the next wall-guided scoop's or align's heading by +0.3,
+//! -0.3, +0.6, -0.6, ... rad until a plan is carried out (the paper does not say what to do).
 
 pub mod baselines;
 pub mod circle;
