@@ -16,6 +16,7 @@
 
 use lava_msg::operator::{OperatorAction, OperatorCommand};
 use lava_msg::{clock, ports, service, CommandRefusal, ControllerState as S, FaultCode, Header};
+use lava_system_tests::faults::FaultRow;
 use lava_system_tests::rig::{Rig, DIRECT};
 use std::sync::Mutex;
 use std::time::Duration;
@@ -185,6 +186,7 @@ fn a_protective_stop_is_unlocked_by_the_documented_command_and_the_meal_goes_on(
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let mut r = Rig::start(210, "");
     r.mid_primitive();
+    let injected = std::time::Instant::now();
     r.sim.dashboard("sim protective stop");
     assert!(
         r.watch.until(Duration::from_secs(3), |s| s.fault
@@ -192,6 +194,7 @@ fn a_protective_stop_is_unlocked_by_the_documented_command_and_the_meal_goes_on(
         "{:?}",
         r.watch
     );
+    let safe = injected.elapsed().as_secs_f64();
     let unlock = |confirm: bool| {
         let mut c = std::process::Command::new(lava_system_tests::binary("lava-controller"));
         c.args(["unlock", "--service-prefix", &r.prefix]);
@@ -223,6 +226,16 @@ fn a_protective_stop_is_unlocked_by_the_documented_command_and_the_meal_goes_on(
     assert!(out.contains("armed again"), "{out}");
     assert!(r.sim.dashboard("safetymode").contains("NORMAL"));
     assert_rearmed_in_process(&mut r, before);
+    let mut row = FaultRow::since(
+        "protective stop, then `lava-controller unlock --confirm`",
+        "arm executing a direct scoop",
+        injected,
+        "latched; refused without --confirm; with it: dashboard unlock, new control program in the same process, observation pose, next command carried out",
+        "meal goes on, controller not restarted",
+        r.sim.stat("violations"),
+    );
+    row.time_to_safe_s = safe;
+    row.record();
 }
 
 #[test]
