@@ -19,7 +19,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Serve RTDE, dashboard and script ports until killed.
+    /// Serve RTDE, dashboard and script ports until SIGINT or SIGTERM.
     Serve {
         /// Configuration file (TOML); defaults apply without one.
         #[arg(long)]
@@ -171,6 +171,13 @@ fn main() -> anyhow::Result<()> {
             }
             let server = lava_sim::Server::start(cfg.clone())
                 .with_context(|| format!("cannot bind the simulator's ports on {}", cfg.bind))?;
+            // SIGINT and SIGTERM end it at once (a script's background job ignores SIGINT
+            // unless the process installs a handler).
+            ctrlc::set_handler(|| {
+                eprintln!("lava-sim: stopped by a signal");
+                std::process::exit(0);
+            })
+            .context("signal handler")?;
             // Kept alive until the process ends.
             let _scene = if no_world {
                 None
