@@ -75,6 +75,12 @@ pub enum UnlockError {
     /// The real-time thread could not be spawned again.
     #[error("cannot spawn the real-time thread: {0}")]
     Spawn(std::io::Error),
+    /// The latched loop's thread panicked: nothing to hand the ring back.
+    #[error("the real-time thread panicked")]
+    LoopPanicked,
+    /// The planner kept a plan the ended loop asked for.
+    #[error("the planner thread did not hand the plan buffers back")]
+    PlannerBusy,
     /// The new loop did not start.
     #[error("the control loop did not start again: {0}")]
     Restart(ControlLoopStartError),
@@ -270,14 +276,10 @@ impl Supervisor {
         ring: Option<RingProducer<TickRecord, RING_TICKS>>,
     ) -> Result<(), UnlockError> {
         let Some(mut ring) = ring else {
-            return Err(UnlockError::Spawn(std::io::Error::other(
-                "the real-time thread panicked",
-            )));
+            return Err(UnlockError::LoopPanicked);
         };
         if !self.recipe.handoff.reclaim(PLANNER_PATIENCE) {
-            return Err(UnlockError::Spawn(std::io::Error::other(
-                "the planner thread did not hand the plan buffers back",
-            )));
+            return Err(UnlockError::PlannerBusy);
         }
         let until = Instant::now() + READY_PATIENCE;
         loop {
@@ -289,9 +291,7 @@ impl Supervisor {
                 return Ok(());
             }
             let Some((result, back)) = wait_for(&mut self.running) else {
-                return Err(UnlockError::Spawn(std::io::Error::other(
-                    "the real-time thread panicked",
-                )));
+                return Err(UnlockError::LoopPanicked);
             };
             ring = back;
             match result {
@@ -311,11 +311,7 @@ impl Supervisor {
         self.running.stop.store(true, Ordering::SeqCst);
         let (result, _ring) = wait_for(&mut self.running)?;
         Some(match result {
-            Ok((link, summary)) => {
-                let mut total = add(&self.earlier, &summary);
-                total.fault = summary.fault;
-                (Ok(link), total)
-            }
+            Ok((link, summary)) => (Ok(link), add(&self.earlier, &summary)),
             Err(e) => (Err(e), self.earlier.clone()),
         })
     }
