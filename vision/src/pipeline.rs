@@ -12,9 +12,9 @@
 
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
-    build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, Action, BowlEstimate,
-    BowlGeometry, CameraView, Decision, LavaLow, LavaLowParams, Observation, ObservedClass,
-    PolicyKind, PolicyParams, Scene, SceneError, SceneParams,
+    build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, jelly_turn, Action,
+    BowlEstimate, BowlGeometry, CameraView, Decision, LavaLow, LavaLowParams, Observation,
+    ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams, JELLY_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -157,6 +157,10 @@ pub struct Pipeline {
     pick: Option<[f32; 2]>,
     /// The controller's refusals in a row of LAVA's last plans ([`Pipeline::note_refused`]).
     refused_in_a_row: u32,
+    /// Jelly scoops carried out this bowl (each next one turns: `jelly_turn`).
+    jelly_strokes: u32,
+    /// Whether the last decision was a jelly scoop.
+    last_was_jelly: bool,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -189,6 +193,8 @@ impl Pipeline {
             deep_since_bowl: 0,
             pick: None,
             refused_in_a_row: 0,
+            jelly_strokes: 0,
+            last_was_jelly: false,
         }
     }
 
@@ -275,6 +281,8 @@ impl Pipeline {
         self.last_bowl = None;
         self.deep_since_bowl = 0;
         self.refused_in_a_row = 0;
+        self.jelly_strokes = 0;
+        self.last_was_jelly = false;
         self.lava_low.new_bowl();
     }
 
@@ -288,6 +296,9 @@ impl Pipeline {
     /// The controller carried out the last command.
     pub fn note_done(&mut self) {
         self.refused_in_a_row = 0;
+        if self.last_was_jelly {
+            self.jelly_strokes = self.jelly_strokes.saturating_add(1);
+        }
     }
 
     /// Decides for one frame.
@@ -379,6 +390,12 @@ impl Pipeline {
             };
             pick = picked;
             times.policy_ms += ms(t);
+            self.last_was_jelly = decision.why == JELLY_SCOOP;
+            let decision = if self.last_was_jelly {
+                turned_by(decision, jelly_turn(self.jelly_strokes))
+            } else {
+                decision
+            };
             (turned(decision, self.refused_in_a_row), None)
         };
         Ok(Outcome {
@@ -447,8 +464,12 @@ pub fn refusal_turn(refusals: u32) -> f32 {
 }
 
 /// `d` with its heading turned after `refusals` refusals (wall-guided scoops and aligns).
-fn turned(mut d: Decision, refusals: u32) -> Decision {
-    let turn = refusal_turn(refusals);
+fn turned(d: Decision, refusals: u32) -> Decision {
+    turned_by(d, refusal_turn(refusals))
+}
+
+/// `d` with its heading (wall-guided scoops and aligns) turned by `turn` rad.
+fn turned_by(mut d: Decision, turn: f32) -> Decision {
     match &mut d.action {
         Action::WallGuidedScoop { gamma, .. } | Action::Align { gamma, .. } if turn != 0.0 => {
             *gamma = crate::policy::decide::wrap(*gamma + turn);

@@ -354,3 +354,23 @@ fn food_that_no_network_found_still_hides_the_floor_and_is_scooped() {
         Action::BowlDone
     );
 }
+
+#[test]
+fn jelly_scoops_turn_around_the_whole_wall_nearest_the_scoop_heading_first() {
+    use lava_vision::policy::{decide::wrap, jelly_turn};
+    let turns: Vec<f32> = (0..8).map(jelly_turn).collect();
+    assert_eq!(turns[0], 0.0, "the first stroke is the plain one");
+    // Eight distinct headings, 45 degrees apart, the smaller turns first.
+    let mut sorted: Vec<f32> = turns.iter().map(|t| wrap(*t)).collect();
+    sorted.sort_by(f32::total_cmp);
+    for pair in sorted.windows(2) {
+        assert!(
+            (pair[1] - pair[0] - std::f32::consts::FRAC_PI_4).abs() < 1e-4,
+            "{sorted:?}"
+        );
+    }
+    for pair in turns.windows(2) {
+        assert!(pair[0].abs() <= pair[1].abs() + 1e-6, "{turns:?}");
+    }
+    assert_eq!(jelly_turn(8), turns[0], "then again");
+}

@@ -329,30 +329,53 @@ proptest! {
 }
 
 #[test]
-fn the_fixed_scoop_turns_wrist_2_by_the_papers_angle_within_the_limits() {
+fn the_fixed_scoop_turns_the_dish_level_by_the_papers_angle_within_the_limits() {
     let cfg = PlannerConfig::default();
     let p = planner(cfg);
     let traj = p.plan(&Primitive::FixedScoop, &HOME_JOINTS).unwrap();
     assert_within_limits(&traj, &cfg).unwrap();
-    // The last part is the sweep: wrist 2 turns by -0.6 rad, the other joints hold.
-    let end = traj.sample(traj.duration()).q;
+    let arm = lava_kinematics::Ur5e {
+        tool: cfg.tool.to_isometry(),
+        ..lava_kinematics::Ur5e::default()
+    };
     let n = 400;
-    let qs: Vec<[f64; 6]> = (0..=n)
-        .map(|i| traj.sample(traj.duration() * i as f64 / n as f64).q)
+    let poses: Vec<_> = (0..=n)
+        .map(|i| arm.tool_pose(&traj.sample(traj.duration() * i as f64 / n as f64).q))
         .collect();
-    // Find where the sweep starts: the last sample whose joint 4 is 0.6 rad above the end.
-    let start = qs
+    // The sweep is where the tip is at its fixed height (the descent comes down to it).
+    let low = poses
         .iter()
-        .rposition(|q| (q[4] - end[4] - 0.6).abs() < 1e-3)
-        .expect("a sweep of 0.6 rad on wrist 2");
-    for q in &qs[start..] {
-        for j in [0, 1, 2, 3, 5] {
-            assert!(
-                (q[j] - end[j]).abs() < 1e-3,
-                "joint {j} moved in the sweep: {q:?} vs {end:?}"
-            );
-        }
-    }
+        .map(|p| p.translation.z)
+        .fold(f64::INFINITY, f64::min);
+    let sweep: Vec<_> = poses
+        .iter()
+        .filter(|p| p.translation.z < low + 1e-3)
+        .collect();
+    assert!(
+        sweep.len() > n / 4,
+        "a sweep at one height: {} samples",
+        sweep.len()
+    );
+    let (first, last) = (sweep[0], sweep[sweep.len() - 1]);
+    let turned = (last.rotation * first.rotation.inverse()).angle();
+    assert!(
+        (turned - 0.6).abs() < 0.02,
+        "the spoon turned by {turned} rad, not 0.6"
+    );
+    let dish_up = |p: &nalgebra::Isometry3<f64>| (p.rotation * nalgebra::Vector3::x()).z;
+    assert!(dish_up(first) < 0.9, "it starts tilted: {}", dish_up(first));
+    assert!(
+        dish_up(last) > 0.97,
+        "it ends with the dish up: {}",
+        dish_up(last)
+    );
+    let advance = (last.translation.vector - first.translation.vector)
+        .xy()
+        .norm();
+    assert!(
+        (advance - 0.04).abs() < 0.003,
+        "the tip advanced {advance} m"
+    );
     // The same path whatever the food: no parameters at all.
     let again = p.plan(&Primitive::FixedScoop, &HOME_JOINTS).unwrap();
     assert_eq!(again.sample(1.3).q, traj.sample(1.3).q);

@@ -32,8 +32,8 @@ pub struct BudgetRaw {
 impl Default for BudgetRaw {
     fn default() -> Self {
         BudgetRaw {
-            max_time_s: 1000.0,
-            max_attempts: 60,
+            max_time_s: 2400.0,
+            max_attempts: 120,
         }
     }
 }

@@ -19,7 +19,9 @@ pub struct ExecutorRaw {
     pub transfer_hold_s: f64,
     /// Peak joint speed of the point-to-point moves, rad/s.
     pub move_velocity: f64,
-    /// Peak joint acceleration of the point-to-point moves, rad/s^2.
+    /// Peak joint acceleration of the point-to-point moves, rad/s^2 (gentle: the lift and the
+    /// move to the bite-transfer pose carry the food, and a heaped spoon sheds grains when
+    /// shaken).
     pub move_acceleration: f64,
     /// While waiting, the command stream counts as stale after this long without a message, s.
     pub vision_stale_after_s: f64,
@@ -35,7 +37,7 @@ impl Default for ExecutorRaw {
             lift_height: 0.08,
             transfer_hold_s: 0.5,
             move_velocity: 0.8,
-            move_acceleration: 2.0,
+            move_acceleration: 0.7,
             vision_stale_after_s: 1.0,
             command_max_age_s: 2.0,
             plan_timeout_s: 3.0,

@@ -222,6 +222,21 @@ fn align(target: &Food, geometry: &BowlGeometry, params: &PolicyParams) -> Optio
     })
 }
 
+/// The `why` of a wall-guided scoop into jelly (the pipeline turns each one's heading from the
+/// last: [`jelly_turn`]).
+pub const JELLY_SCOOP: &str = "jelly: wall-guided scoop into the jelly";
+
+/// The heading change of the `strokes`-th jelly scoop of a bowl, rad: 0, +45, -45, +90, -90,
+/// +135, -135, 180 degrees, then again. Jelly is one region with no instance to aim at, so a
+/// stroke along one heading only ever pushes the cubes in front of it against one stretch of
+/// the wall; turning the spoon reaches the rest of the wall (where LAVA-low has the bowl
+/// turned by hand).
+pub fn jelly_turn(strokes: u32) -> f32 {
+    const ORDER: [f32; 8] = [0.0, 1.0, -1.0, 2.0, -2.0, 3.0, -3.0, 4.0];
+    let k = ORDER.get((strokes % 8) as usize).copied().unwrap_or(0.0);
+    wrap(k * PI / 4.0)
+}
+
 /// The decision for wide food (chunks and jelly) in `scene`.
 ///
 /// 1. R1 first, the chunk closest to the wall (largest delta) whose stroke sweeps no other
@@ -321,7 +336,7 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
             gamma: wrap(dir.to_angle() + PI),
         };
         let region = if in_sector { Region::R1 } else { Region::R3 };
-        return decision(action, j, region, "jelly: wall-guided scoop into the jelly");
+        return decision(action, j, region, JELLY_SCOOP);
     }
     Decision {
         action: Action::BowlDone,

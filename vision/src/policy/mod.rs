@@ -65,7 +65,10 @@ pub mod geometry;
 pub mod scene;
 
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
-pub use decide::{decide_deep, decide_wide, region_of, Action, Decision, PolicyParams, Region};
+pub use decide::{
+    decide_deep, decide_wide, jelly_turn, region_of, Action, Decision, PolicyParams, Region,
+    JELLY_SCOOP,
+};
 pub use geometry::CameraView;
 pub use scene::{
     build_scene, build_scene_in, scene_from_positions, BowlEstimate, BowlGeometry, Food,
