@@ -11,7 +11,10 @@
 //! > FTS: "wrist 2 of the robot arm is rotated by -0.6 radians to start the scooping action
 //! > along a predefined trajectory."
 //!
-//! [`decide_fts`]: always the one fixed scoop ([`Action::FixedScoop`]), whatever the food.
+//! [`decide_fts`]: always the one fixed scoop ([`Action::FixedScoop`]), whatever the food. Its
+//! path is the controller's (`lava_bc::planner::fixed_path`): down at the bowl centre to a
+//! fixed height with the spoon tilted 0.6 rad short of level, then the spoon turns as wrist 2
+//! turns it by -0.6 rad, about its tip, so the dish ends level with what it gathered.
 //!
 //! > LAVA-low "employs the same low-level policy as LAVA for scooping. For deformable food
 //! > and fruit chunks, we stick with the wall-guided scooping trajectory for the R1 region
