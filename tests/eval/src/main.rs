@@ -94,6 +94,10 @@ struct RunArgs {
     /// The sweep's seed (every bowl's world seed follows from it).
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Every bowl's world seed is this one instead of following from `--seed`: the bowl that
+    /// `lava-sim serve --setup S --seed N` builds (the in-process twin of a real-process run).
+    #[arg(long)]
+    world_seed: Option<u64>,
     /// Worker threads (one ONNX Runtime session set each).
     #[arg(long, default_value_t = 1)]
     jobs: usize,
@@ -228,7 +232,12 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         bowls: args.bowls,
         seed: args.seed,
     };
-    let todo = tasks(&sweep, shard);
+    let mut todo = tasks(&sweep, shard);
+    if let Some(seed) = args.world_seed {
+        for task in &mut todo {
+            task.seed = seed;
+        }
+    }
     let overlays = args.overlays.clone();
     if let Some(dir) = &overlays {
         std::fs::create_dir_all(dir)

@@ -72,3 +72,43 @@ fn two_runs_on_one_seed_give_identical_rows() {
     assert!(pngs >= 1, "no plots");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// The bowl the three-process meal test clears (`lava-sim serve --setup tofu-3 --seed 5`,
+/// tests/system/tests/meal.rs), run in process on the virtual clock: cleared there too.
+#[test]
+fn the_meal_tests_bowl_is_cleared_in_process_too() {
+    let base = out_dir("twin");
+    let budget = short_budget(&base);
+    let out = base.join("out");
+    let status = Command::new(env!("CARGO_BIN_EXE_lava-eval"))
+        .args([
+            "run",
+            "--policies",
+            "lava",
+            "--configs",
+            "tofu-3",
+            "--bowls",
+            "1",
+            "--world-seed",
+            "5",
+            "--quiet",
+            "--eval",
+        ])
+        .arg(&budget)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .expect("run lava-eval");
+    assert!(status.success(), "lava-eval run failed: {status}");
+    let csv = std::fs::read_to_string(out.join("bowls.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+    assert_eq!(col("seed"), "5", "{csv}");
+    assert!(
+        col("outcome") == "success" || col("outcome") == "partial",
+        "not cleared: {csv}"
+    );
+    assert_eq!(col("cleared"), "true", "{csv}");
+}
