@@ -3,8 +3,10 @@
 //! * `lava-eval run --policies lava,lava-low,fts --configs all --bowls N --seed S --jobs J
 //!   --out DIR [--shard K/M] [--library LIB.json] [--eval config/eval.toml]
 //!   [--workcell config/workcell.toml] [--world config/world.toml]
-//!   [--controller config/controller.toml] [--models DIR]`: runs the sweep (or its shard K of
-//!   M), writes `bowls.csv`, `timing.csv`, `summary.csv`, the plots and `report.md` into DIR.
+//!   [--controller config/controller.toml] [--models DIR] [--overlays DIR] [--world-seed N]`:
+//!   runs the sweep (or its shard K of M), writes `bowls.csv`, `timing.csv`, `summary.csv`,
+//!   the plots and `report.md` into DIR. `--world-seed N` gives every bowl the world that
+//!   `lava-sim serve --setup S --seed N` builds, instead of the sweep's own bowl seeds.
 //! * `lava-eval merge DIR... --out DIR`: joins the shards' rows and writes the same files.
 
 use anyhow::Context as _;
