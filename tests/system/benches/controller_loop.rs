@@ -23,7 +23,7 @@ mod common;
 
 use lava_controller::rt::clock::now_ns;
 use lava_msg::{ports, service, ControllerState as S, Header, PrimitiveCommand};
-use lava_system_tests::controller::{ControllerProcess, Watch};
+use lava_system_tests::controller::ControllerProcess;
 use lava_system_tests::SimProcess;
 use lava_testkit::bench::{percentile, write_report, Measurement};
 use std::net::Ipv4Addr;
@@ -98,14 +98,7 @@ fn loop_round(sim: &SimProcess, prefix: &str) -> Vec<f64> {
 fn main() {
     let sim = SimProcess::start(Ipv4Addr::new(127, 0, 0, 130), &[]);
     let prefix = "lava-bench-130";
-    let mut watch = Watch::new(prefix);
-    let mut ctl = ControllerProcess::start(sim.host, prefix, RT_CONFIG);
-    assert!(
-        watch.until(Duration::from_secs(30), |s| s.state
-            == S::WaitCommand as u32),
-        "{}",
-        ctl.log_text()
-    );
+    let (mut watch, mut ctl) = common::start_waiting(&sim, prefix, RT_CONFIG);
     let node = ports::node().unwrap();
     let commands = ports::publisher::<PrimitiveCommand>(
         &node,

@@ -58,7 +58,7 @@ impl Default for FixedScoopConfig {
 /// Headings tried for the fixed orientation (multiples of 45 degrees).
 const HEADINGS: usize = 8;
 
-/// The predetermined orientation and the joints at the start of the sweep: the spoon tilted
+/// The predetermined orientation and the joints at the end of the sweep: the spoon tilted
 /// by the wrist rotation short of level (pitch pi/2 - |rotation|), turned about the vertical
 /// to whichever of [`HEADINGS`] headings has the wrist rotation bring the dish level (its
 /// normal, the tip's x axis, nearest straight up at the sweep's end). Only the arm decides it,
@@ -70,6 +70,7 @@ fn fixed_orientation(
     current: &[f64; 6],
 ) -> Result<(UnitQuaternion<f64>, [f64; 6]), PlanError> {
     let pitch = FRAC_PI_2 - cfg.wrist_rotation.abs();
+    // (dish_up at the end, the orientation, the joints at the end)
     let mut best: Option<(f64, UnitQuaternion<f64>, [f64; 6])> = None;
     let mut last_error = None;
     for k in 0..HEADINGS {
@@ -86,11 +87,11 @@ fn fixed_orientation(
         q_end[4] += cfg.wrist_rotation;
         let dish_up = (arm.tool_pose(&q_end).rotation * Vector3::x()).z;
         if best.as_ref().is_none_or(|(up, _, _)| dish_up > *up) {
-            best = Some((dish_up, tilt, q0));
+            best = Some((dish_up, tilt, q_end));
         }
     }
     match (best, last_error) {
-        (Some((_, tilt, q0)), _) => Ok((tilt, q0)),
+        (Some((_, tilt, q_end)), _) => Ok((tilt, q_end)),
         (None, Some(e)) => Err(PlanError::Sample {
             index: 0,
             fault: SampleFault::from(e),
@@ -113,9 +114,7 @@ pub fn fixed_tip_path(
 ) -> Result<(Vec<Isometry3<f64>>, f64), PlanError> {
     let base_t_bowl = bowl.to_isometry();
     let bowl_t_base = base_t_bowl.inverse();
-    let (tilt, q0) = fixed_orientation(cfg, arm, &base_t_bowl, current)?;
-    let mut q_end = q0;
-    q_end[4] += cfg.wrist_rotation;
+    let (tilt, q_end) = fixed_orientation(cfg, arm, &base_t_bowl, current)?;
     // The wrist rotation as a rotation of the tip (bowl frame), applied about the tip itself so
     // that the dish turns in the food instead of swinging out of it.
     let end = (bowl_t_base * arm.tool_pose(&q_end)).rotation;
