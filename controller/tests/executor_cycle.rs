@@ -5,10 +5,14 @@
 mod common;
 
 use common::Rig;
+use lava_bc::PlannerConfig;
+use lava_config::{ControllerConfig, TransferHeading};
+use lava_controller::executor::carry::heading;
 use lava_controller::executor::{ExecutorOutput, Mode};
 use lava_controller::safety::{SafetyFilter, SafetyOutput, Violation};
-use lava_kinematics::JointViolation;
+use lava_kinematics::{JointViolation, Ur5e, Vector3};
 use lava_msg::{CommandRefusal, ControllerState, FaultCode, PrimitiveCommand};
+use std::f64::consts::TAU;
 
 const MAX_TICKS: u64 = 60 * 500;
 
@@ -27,7 +31,38 @@ fn to_wait(rig: &mut Rig) {
         && dist(&r.arm.q(), &r.cfg.executor.observation_q) < 1e-4));
 }
 
-fn cycle(rig: &mut Rig, cmd: PrimitiveCommand) -> (Vec<ControllerState>, f64) {
+/// How the dish is carried from the lift to the bite transfer: the least and most tilt of its
+/// open side off the vertical, the least rise of its tip (rad), and the target tip at the end.
+#[derive(Debug)]
+struct Carry {
+    tilt: (f64, f64),
+    tip_rise: f64,
+    end_tip: [f64; 3],
+    end_yaw: f64,
+}
+
+fn carried(arm: &Ur5e, q: &[f64; 6], carry: &mut Carry) {
+    let pose = arm.tool_pose(q);
+    let dish_up = (pose.rotation * Vector3::x()).z.clamp(-1.0, 1.0);
+    let tilt = dish_up.acos();
+    carry.tilt = (carry.tilt.0.min(tilt), carry.tilt.1.max(tilt));
+    carry.tip_rise = carry.tip_rise.min((pose.rotation * Vector3::z()).z.asin());
+    let p = pose.translation.vector;
+    carry.end_tip = [p.x, p.y, p.z];
+    carry.end_yaw = heading(&pose.rotation).unwrap_or(f64::NAN);
+}
+
+fn cycle_carrying(rig: &mut Rig, cmd: PrimitiveCommand) -> ((Vec<ControllerState>, f64), Carry) {
+    let arm = Ur5e {
+        tool: PlannerConfig::default().tool.to_isometry(),
+        ..Ur5e::default()
+    };
+    let mut carry = Carry {
+        tilt: (f64::INFINITY, 0.0),
+        tip_rise: f64::INFINITY,
+        end_tip: [0.0; 3],
+        end_yaw: f64::NAN,
+    };
     let seq = cmd.header.sequence;
     let mut states = vec![rig.executor.state()];
     let mut end_q: Option<[f64; 6]> = None;
@@ -37,6 +72,9 @@ fn cycle(rig: &mut Rig, cmd: PrimitiveCommand) -> (Vec<ControllerState>, f64) {
         let s = rig.executor.state();
         if states.last() != Some(&s) {
             states.push(s);
+        }
+        if s == ControllerState::MoveToTransfer {
+            carried(&arm, &rig.executor.target(), &mut carry);
         }
         if let Mode::Execute { ready, .. } = rig.executor.mode() {
             end_q = Some(ready.end_q);
@@ -53,15 +91,24 @@ fn cycle(rig: &mut Rig, cmd: PrimitiveCommand) -> (Vec<ControllerState>, f64) {
             .then(|| PrimitiveCommand::heartbeat(rig.header(0)));
         rig.tick(hb.as_ref());
     }
-    (states, closest)
+    ((states, closest), carry)
 }
 
-fn check_full_cycle(cmd: fn(&Rig) -> PrimitiveCommand) {
-    let mut rig = Rig::new();
+/// A full cycle of `cmd` with the spoon pointing `heading` at the bite transfer;
+/// `level_carry`: the planner found a carry that keeps the dish level (turning from the direct
+/// scoop's heading to the taught one, every such path passes a wrist singularity: plain moves).
+fn check_full_cycle(
+    cmd: fn(&Rig) -> PrimitiveCommand,
+    heading: TransferHeading,
+    level_carry: bool,
+) {
+    let mut cfg = ControllerConfig::default();
+    cfg.executor.transfer.heading = heading;
+    let mut rig = Rig::with_config(cfg);
     to_wait(&mut rig);
     assert!(dist(&rig.arm.q(), &rig.cfg.executor.observation_q) < 1e-3);
     let c = cmd(&rig);
-    let (states, closest) = cycle(&mut rig, c);
+    let ((states, closest), carry) = cycle_carrying(&mut rig, c);
     use ControllerState::*;
     assert_eq!(
         states,
@@ -86,6 +133,29 @@ fn check_full_cycle(cmd: fn(&Rig) -> PrimitiveCommand) {
         closest < 0.01,
         "arm came within {closest} rad of the planned end pose"
     );
+    // The carry keeps the dish level and tipped back (carry_tilt) the whole way, within a
+    // degree between the via points, and ends at the bite-transfer tip.
+    let tilt = rig.cfg.executor.carry_tilt;
+    let degree = 1f64.to_radians();
+    let level = carry.tilt.0 > tilt - degree && carry.tilt.1 < tilt + degree;
+    assert_eq!(level, level_carry, "{carry:?}");
+    assert_eq!(carry.tip_rise > tilt - degree, level_carry, "{carry:?}");
+    let want = rig.cfg.executor.transfer.tip;
+    if heading == TransferHeading::Taught && level_carry {
+        let yaw = (carry.end_yaw - rig.cfg.executor.transfer.yaw).rem_euclid(TAU);
+        assert!(
+            yaw.min(TAU - yaw) < 1e-6,
+            "arrives at heading {}",
+            carry.end_yaw
+        );
+    }
+    let off = (0..3)
+        .map(|i| (carry.end_tip[i] - want[i]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        off < 1e-4,
+        "carry ends {off} m off the transfer tip: {carry:?}"
+    );
     assert_eq!(rig.sim_violations, 0);
     assert_eq!(
         rig.filter.fault(),
@@ -100,17 +170,23 @@ fn check_full_cycle(cmd: fn(&Rig) -> PrimitiveCommand) {
 
 #[test]
 fn wall_guided_scoop_runs_a_full_cycle() {
-    check_full_cycle(|r| PrimitiveCommand::wall_guided_scoop(r.header(1), 0.03, 0.5));
+    let cmd = |r: &Rig| PrimitiveCommand::wall_guided_scoop(r.header(1), 0.03, 0.5);
+    check_full_cycle(cmd, TransferHeading::Scoop, true);
+    check_full_cycle(cmd, TransferHeading::Taught, true);
 }
 
 #[test]
 fn align_runs_a_full_cycle() {
-    check_full_cycle(|r| PrimitiveCommand::align(r.header(1), 0.03, 1.0, 0.02));
+    let cmd = |r: &Rig| PrimitiveCommand::align(r.header(1), 0.03, 1.0, 0.02);
+    check_full_cycle(cmd, TransferHeading::Scoop, true);
+    check_full_cycle(cmd, TransferHeading::Taught, true);
 }
 
 #[test]
 fn direct_scoop_runs_a_full_cycle() {
-    check_full_cycle(|r| PrimitiveCommand::direct_scoop(r.header(1), 0.03));
+    let cmd = |r: &Rig| PrimitiveCommand::direct_scoop(r.header(1), 0.03);
+    check_full_cycle(cmd, TransferHeading::Scoop, true);
+    check_full_cycle(cmd, TransferHeading::Taught, false);
 }
 
 #[test]

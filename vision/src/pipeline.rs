@@ -331,7 +331,7 @@ impl Pipeline {
         let need_bowl = !scoop.deep
             || self.last_bowl.is_none()
             || self.deep_since_bowl + 1 >= self.bowl_refresh_deep;
-        let (detections, scene) = if need_bowl {
+        let (mut detections, mut scene) = if need_bowl {
             let t = Instant::now();
             let detections = self.nets.targetnet.detect(&image)?;
             times.targetnet_ms = ms(t);
@@ -359,13 +359,25 @@ impl Pipeline {
             let t = Instant::now();
             let depth = self.nets.depthnet.estimate(&image)?;
             times.depthnet_ms = ms(t);
+            if scene.is_none() && depth.h_m < self.policy.deep_clear_depth {
+                // A low level ends the bowl only where the floor shows: look at it.
+                let t = Instant::now();
+                detections = self.nets.targetnet.detect(&image)?;
+                times.targetnet_ms = ms(t);
+                let t = Instant::now();
+                let s = self.scene_of(&detections, &view)?;
+                times.policy_ms += ms(t);
+                self.last_bowl = Some(s.bowl);
+                self.deep_since_bowl = 0;
+                scene = Some(s);
+            }
             let t = Instant::now();
-            let decision = decide_deep(depth.h_m, &self.geometry, &self.policy).ok_or(
-                DecideError::NotFinite {
+            let floor_visible = scene.as_ref().and_then(|s| s.floor_visible);
+            let decision = decide_deep(depth.h_m, floor_visible, &self.geometry, &self.policy)
+                .ok_or(DecideError::NotFinite {
                     net: "depthnet",
                     what: "depth",
-                },
-            )?;
+                })?;
             times.policy_ms += ms(t);
             (decision, Some(depth))
         } else {

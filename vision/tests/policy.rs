@@ -197,11 +197,11 @@ fn an_empty_bowl_is_done_and_deep_food_follows_depthnet() {
         decide_wide(&s, &r.geometry, &r.params).action,
         Action::BowlDone
     );
-    let d = decide_deep(0.04, &r.geometry, &r.params).unwrap();
+    let d = decide_deep(0.04, None, &r.geometry, &r.params).unwrap();
     assert_eq!(d.action, Action::DirectScoop { depth: 0.04 });
-    let d = decide_deep(0.013, &r.geometry, &r.params).unwrap();
+    let d = decide_deep(0.013, None, &r.geometry, &r.params).unwrap();
     assert_eq!(d.action, Action::DirectScoop { depth: 0.013 });
-    let d = decide_deep(0.009, &r.geometry, &r.params).unwrap();
+    let d = decide_deep(0.009, None, &r.geometry, &r.params).unwrap();
     assert_eq!(
         d.action,
         Action::DirectScoop {
@@ -209,10 +209,31 @@ fn an_empty_bowl_is_done_and_deep_food_follows_depthnet() {
         }
     );
     assert_eq!(
-        decide_deep(0.002, &r.geometry, &r.params).unwrap().action,
+        decide_deep(0.002, None, &r.geometry, &r.params)
+            .unwrap()
+            .action,
         Action::BowlDone
     );
-    assert!(decide_deep(f32::NAN, &r.geometry, &r.params).is_none());
+    assert!(decide_deep(f32::NAN, None, &r.geometry, &r.params).is_none());
+}
+
+#[test]
+fn a_low_deep_level_over_a_hidden_floor_is_scooped_at_the_shallowest_depth_not_done() {
+    let r = rig();
+    let clear = r.params.clear_floor_visible;
+    let low = r.params.deep_clear_depth * 0.5;
+    let d = decide_deep(low, Some(clear - 0.2), &r.geometry, &r.params).unwrap();
+    assert_eq!(
+        d.action,
+        Action::DirectScoop {
+            depth: r.params.min_scoop_depth
+        }
+    );
+    let d = decide_deep(low, Some(clear + 0.05), &r.geometry, &r.params).unwrap();
+    assert_eq!(d.action, Action::BowlDone);
+    // A level worth a scoop is scooped whatever the floor shows.
+    let d = decide_deep(0.03, Some(1.0), &r.geometry, &r.params).unwrap();
+    assert_eq!(d.action, Action::DirectScoop { depth: 0.03 });
 }
 
 #[test]

@@ -17,6 +17,8 @@
 //! * [`min_jerk`] — the one minimum-jerk profile and joint move (planner transit,
 //!   waypoint strokes, the executor's point moves);
 //! * [`waypoint_path`] — minimum-jerk waypoint paths (generator, align);
+//! * [`via_move`] — a minimum-jerk joint move through via points (the executor's lift and
+//!   carry);
 //! * [`planner`] — primitives → joint trajectories;
 //! * [`plot`] — PNG plots;
 //! * [`error`] — [`BcError`], returned by the CLI entry points
@@ -44,6 +46,7 @@ pub mod planner;
 pub mod plot;
 pub mod resample;
 pub mod spoon;
+pub mod via_move;
 pub mod waypoint_path;
 pub mod weiszfeld;
 

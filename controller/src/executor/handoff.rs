@@ -14,6 +14,7 @@
 //! the buffer and the outcome. Each side only ever waits by polling, so neither can block the
 //! other. Only one [`Executor`](super::Executor) and one worker may use a handoff.
 
+use lava_bc::via_move::ViaMove;
 use lava_bc::PlannedTrajectory;
 use lava_msg::CommandKind;
 use std::cell::UnsafeCell;
@@ -75,11 +76,13 @@ pub struct PlanReady {
     pub duration: f64,
     /// Joints at its end.
     pub end_q: [f64; 6],
-    /// Joints with the spoon `lift_height` above the end (the lift's target).
-    pub lift_q: [f64; 6],
-    /// Joints at the bite-transfer pose, solved nearest `lift_q` so that the move keeps the
-    /// dish up.
-    pub transfer_q: [f64; 6],
+    /// The lift: from `end_q` straight up `lift_height` while the dish turns to the carry
+    /// orientation (level, tip raised by `carry_tilt`), through joints solved along it.
+    pub lift: ViaMove,
+    /// The carry: from the lift's end to the bite-transfer pose along a straight tip path,
+    /// the dish level and tipped back all the way while its heading turns to the transfer
+    /// pose's, through joints solved along it (a single joint move would tip the dish).
+    pub carry: ViaMove,
 }
 
 /// What the worker answered.
@@ -223,6 +226,15 @@ impl PlanHandoff {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use lava_bc::min_jerk::MinJerkMove;
+
+    fn still() -> ViaMove {
+        ViaMove::straight(&MinJerkMove {
+            from: [0.0; 6],
+            to: [0.0; 6],
+            duration: 0.2,
+        })
+    }
 
     fn request(sequence: u64, slot: Slot) -> PlanRequest {
         PlanRequest {
@@ -257,8 +269,16 @@ mod tests {
         let ready = PlanReady {
             duration: 1.5,
             end_q: [0.1; 6],
-            lift_q: [0.2; 6],
-            transfer_q: [0.3; 6],
+            lift: ViaMove::straight(&MinJerkMove {
+                from: [0.1; 6],
+                to: [0.2; 6],
+                duration: 1.0,
+            }),
+            carry: ViaMove::straight(&MinJerkMove {
+                from: [0.2; 6],
+                to: [0.3; 6],
+                duration: 2.0,
+            }),
         };
         assert!(h.serve(|req, buf| {
             assert_eq!((req.sequence, req.slot), (1, Slot::B));
@@ -289,8 +309,8 @@ mod tests {
                     Some(PlanReady {
                         duration: req.sequence as f64,
                         end_q: [0.0; 6],
-                        lift_q: [0.0; 6],
-                        transfer_q: [0.0; 6],
+                        lift: still(),
+                        carry: still(),
                     })
                 });
                 std::thread::yield_now();

@@ -22,6 +22,7 @@ use super::mode::Mode;
 use super::output::ExecutorOutput;
 use crate::link::RobotState;
 use lava_bc::min_jerk::MinJerkMove;
+use lava_bc::via_move::ViaMove;
 use lava_config::ExecutorParams;
 use lava_msg::{
     validate_command, CommandKind, CommandLimits, CommandRefusal, ControllerState,
@@ -70,7 +71,8 @@ pub struct Executor {
     mode: Mode,
     motion_t: f64,
     target: [f64; 6],
-    transfer_q: [f64; 6],
+    /// The carry to the bite-transfer pose, made after the lift.
+    carry: ViaMove,
     pending: Option<ValidCommand>,
     next_slot: Slot,
     last_sequence: u64,
@@ -97,7 +99,11 @@ impl Executor {
             mode: Mode::Start,
             motion_t: 0.0,
             target: [0.0; 6],
-            transfer_q: [0.0; 6],
+            carry: ViaMove::straight(&MinJerkMove {
+                from: [0.0; 6],
+                to: [0.0; 6],
+                duration: MIN_MOVE_DURATION,
+            }),
             pending: None,
             next_slot: Slot::A,
             last_sequence: 0,
@@ -293,8 +299,8 @@ impl Executor {
     fn execute(&mut self, sequence: u64, slot: Slot, ready: PlanReady, te: f64, t: f64) -> Next {
         if te >= ready.duration {
             self.target = ready.end_q;
-            self.transfer_q = ready.transfer_q;
-            self.start_move(sequence, ControllerState::Lift, ready.lift_q, t);
+            self.carry = ready.carry;
+            self.start_via(sequence, ControllerState::Lift, ready.lift, t);
             return Next::Again;
         }
         // SAFETY: the executor owns `slot`: it took the outcome that named it (phase back to
@@ -310,7 +316,7 @@ impl Executor {
         &mut self,
         sequence: u64,
         stage: ControllerState,
-        motion: MinJerkMove,
+        motion: ViaMove,
         te: f64,
         t: f64,
     ) -> Next {
@@ -318,11 +324,11 @@ impl Executor {
             self.target = motion.at(te);
             return Next::Out(ExecutorOutput::Servo(self.target));
         }
-        self.target = motion.to;
+        self.target = motion.end();
         match stage {
             ControllerState::Lift => {
-                let to = self.transfer_q;
-                self.start_move(sequence, ControllerState::MoveToTransfer, to, t);
+                let carry = self.carry;
+                self.start_via(sequence, ControllerState::MoveToTransfer, carry, t);
             }
             ControllerState::MoveToTransfer => {
                 let hold = self.params.transfer_hold.as_secs_f64();
@@ -359,7 +365,18 @@ impl Executor {
     }
 
     fn start_move(&mut self, sequence: u64, stage: ControllerState, to: [f64; 6], t: f64) {
-        let motion = self.point_move(self.target, to);
+        let motion = ViaMove::straight(&self.point_move(self.target, to));
+        self.start_via(sequence, stage, motion, t);
+    }
+
+    /// Starts the planner's `motion`; one that does not start at the target (never, from the
+    /// worker) is replaced by a straight move to its end, so the target stays continuous.
+    fn start_via(&mut self, sequence: u64, stage: ControllerState, motion: ViaMove, t: f64) {
+        let motion = if motion.start() == self.target {
+            motion
+        } else {
+            ViaMove::straight(&self.point_move(self.target, motion.end()))
+        };
         self.mode = Mode::Move {
             sequence,
             stage,

@@ -7,12 +7,15 @@
 //! - [`output`]: [`ExecutorOutput`] (servo target, hold, stop);
 //! - [`handoff`]: [`PlanHandoff`], the wait-free request/outcome exchange and the two
 //!   preallocated trajectory buffers;
-//! - [`worker`]: [`PlanWorker`], the planner thread's side.
+//! - [`worker`]: [`PlanWorker`], the planner thread's side;
+//! - [`carry`]: [`carry::CarryPlanner`], the lift and the level carry to the bite-transfer
+//!   pose, planned as via moves after each trajectory.
 //!
 //! The executor never plans and never waits: it posts a request and polls for the outcome on
 //! later ticks, holding the arm meanwhile. Tests drive it on a virtual clock and serve the
 //! handoff themselves between steps.
 
+pub mod carry;
 pub mod handoff;
 pub mod machine;
 pub mod mode;

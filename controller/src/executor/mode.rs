@@ -2,6 +2,7 @@
 
 use super::handoff::{PlanReady, Slot};
 use lava_bc::min_jerk::MinJerkMove;
+use lava_bc::via_move::ViaMove;
 use lava_msg::ControllerState;
 
 /// Where the executor is in the feeding cycle. Times are motion-clock seconds.
@@ -45,8 +46,9 @@ pub enum Mode {
         sequence: u64,
         /// Which leg of the cycle.
         stage: ControllerState,
-        /// The move.
-        motion: MinJerkMove,
+        /// The move (the lift and the carry are the planner's via moves; the return is a
+        /// straight one).
+        motion: ViaMove,
         /// Motion time it started.
         t0: f64,
     },

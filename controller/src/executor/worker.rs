@@ -1,18 +1,18 @@
 //! [`PlanWorker`]: the planner side of the [`PlanHandoff`], run on its own (non-real-time)
 //! thread. It turns a request into a `lava_bc` primitive, plans into the requested buffer,
-//! and works out the lift target (the spoon `lift_height` straight above the trajectory's end)
-//! and the joints of the bite-transfer pose nearest that lift (the same arm configuration, so
-//! the joint move between them keeps the dish up).
+//! and has the [`CarryPlanner`] plan the lift and the carry to the bite-transfer pose after
+//! it.
 //!
 //! Invariant: a refused plan is logged here, off the real-time thread, and answered with
 //! `ready: None`; the worker never touches a buffer it was not handed.
 
+use super::carry::{CarryPlanError, CarryPlanner};
 use super::handoff::{PlanHandoff, PlanReady, PlanRequest};
+use lava_bc::via_move::ViaMove;
 use lava_bc::{BowlPose, PlannedTrajectory, Planner, Primitive};
 use lava_config::executor::ExecutorParams;
 use lava_kinematics::Ur5e;
 use lava_msg::CommandKind;
-use nalgebra::{Isometry3, Translation3};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
@@ -25,20 +25,13 @@ pub const POLL_INTERVAL: Duration = Duration::from_millis(1);
 #[derive(Debug, Clone)]
 pub struct PlanWorker {
     planner: Planner,
-    arm: Ur5e,
-    lift_height: f64,
-    transfer: Isometry3<f64>,
+    carry: CarryPlanner,
 }
 
 impl PlanWorker {
     /// A worker for `planner`, lifting the spoon `params.lift_height` m after each primitive
-    /// and carrying it to `params.transfer`.
+    /// and carrying it to `params.transfer` within the move limits.
     pub fn new(planner: Planner, params: &ExecutorParams) -> Self {
-        let t = params.transfer;
-        let transfer = Isometry3::from_parts(
-            Translation3::new(t.tip[0], t.tip[1], t.tip[2]),
-            lava_bc::spoon::spoon_orientation(t.yaw, t.pitch),
-        );
         let arm = Ur5e {
             tool: planner.config().tool.to_isometry(),
             limits: planner.config().joint_limits,
@@ -46,10 +39,16 @@ impl PlanWorker {
         };
         PlanWorker {
             planner,
-            arm,
-            lift_height: params.lift_height,
-            transfer,
+            carry: CarryPlanner::new(arm, params),
         }
+    }
+
+    /// The lift and the carry after a trajectory that ends at `end_q` ([`CarryPlanner::plan`]).
+    pub fn plan_lift_and_carry(
+        &self,
+        end_q: &[f64; 6],
+    ) -> Result<(ViaMove, ViaMove), CarryPlanError> {
+        self.carry.plan(end_q)
     }
 
     /// Two buffers of this planner's capacity, for a [`PlanHandoff`].
@@ -90,19 +89,10 @@ impl PlanWorker {
             }
         };
         let end_q = buffer.sample(summary.duration + 1.0).q;
-        let mut lifted = self.arm.tool_pose(&end_q);
-        lifted.translation.vector.z += self.lift_height;
-        let lift_q = match self.arm.inverse_tool(&lifted, &end_q) {
-            Ok(q) => q,
+        let (lift, carry) = match self.plan_lift_and_carry(&end_q) {
+            Ok(moves) => moves,
             Err(e) => {
-                tracing::warn!(sequence = req.sequence, "no lift pose: {e}");
-                return None;
-            }
-        };
-        let transfer_q = match self.arm.inverse_tool(&self.transfer, &lift_q) {
-            Ok(q) => q,
-            Err(e) => {
-                tracing::warn!(sequence = req.sequence, "no bite-transfer pose: {e}");
+                tracing::warn!(sequence = req.sequence, "no lift and carry: {e}");
                 return None;
             }
         };
@@ -115,8 +105,8 @@ impl PlanWorker {
         Some(PlanReady {
             duration: summary.duration,
             end_q,
-            lift_q,
-            transfer_q,
+            lift,
+            carry,
         })
     }
 

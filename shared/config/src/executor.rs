@@ -23,6 +23,10 @@ pub struct ExecutorRaw {
     /// move to the bite-transfer pose carry the food, and a heaped spoon sheds grains when
     /// shaken).
     pub move_acceleration: f64,
+    /// From the lift to the bite transfer the dish is carried level and tipped back by this
+    /// angle (its tip raised toward the handle side's full rim), rad: food settles against the
+    /// back rim instead of rolling out over the low tip lip.
+    pub carry_tilt: f64,
     /// While waiting, the command stream counts as stale after this long without a message, s.
     pub vision_stale_after_s: f64,
     /// Commands captured longer ago than this are refused, s.
@@ -38,6 +42,7 @@ impl Default for ExecutorRaw {
             transfer_hold_s: 0.5,
             move_velocity: 0.8,
             move_acceleration: 0.7,
+            carry_tilt: 0.15,
             vision_stale_after_s: 1.0,
             command_max_age_s: 2.0,
             plan_timeout_s: 3.0,
@@ -62,6 +67,8 @@ pub struct ExecutorParams {
     pub move_velocity: f64,
     /// Point-to-point peak acceleration, rad/s^2.
     pub move_acceleration: f64,
+    /// The dish's tip-up tilt from the lift to the bite transfer, rad.
+    pub carry_tilt: f64,
     /// Vision staleness bound.
     pub vision_stale_after: Duration,
     /// Command age bound.
@@ -90,6 +97,7 @@ impl ExecutorRaw {
                 0.01,
                 20.0,
             )?,
+            carry_tilt: in_range("executor.carry_tilt", self.carry_tilt, 0.0, 0.5)?,
             vision_stale_after: secs(
                 "executor.vision_stale_after_s",
                 self.vision_stale_after_s,

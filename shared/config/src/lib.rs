@@ -35,7 +35,7 @@ pub use load::{from_file, from_file_or_default, from_str, Validate};
 pub use rt::RtParams;
 pub use sim::{SimConfig, SimFile};
 pub use vision::{VisionConfig, VisionFile};
-pub use workcell::{TransferPose, WorkcellConfig, WorkcellFile};
+pub use workcell::{TransferHeading, TransferPose, WorkcellConfig, WorkcellFile};
 pub use world::{load_world, FoodKind, PrimitiveClass, SuccessThresholds, WorldConfig, WorldFile};
 
 use std::path::Path;

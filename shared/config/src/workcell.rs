@@ -163,11 +163,29 @@ impl Default for ObservationRaw {
 pub struct TransferRaw {
     /// Spoon tip position in the base frame, m.
     pub tip: [f64; 3],
-    /// Direction the spoon points, about the base z axis, rad.
+    /// Direction the spoon points, about the base z axis, rad (with `heading = "taught"`).
     pub yaw: f64,
     /// Spoon pitch in the planner's convention (0: pointing straight down; pi/2: level with
     /// the dish up), rad.
     pub pitch: f64,
+    /// Which way the spoon points at the transfer pose.
+    pub heading: TransferHeading,
+}
+
+/// Which way the spoon points at the bite-transfer pose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TransferHeading {
+    /// The taught `yaw`: the spoon turns on the way (a UR arm cannot turn a level spoon far
+    /// about the vertical without passing a wrist singularity, so for scoop headings on the
+    /// far side of it the carry is a plain joint move that tips the dish).
+    Taught,
+    /// The scoop's own heading: the spoon is carried level without turning (`yaw` is used only
+    /// for a spoon that points straight down). In the bowl world this spills nothing on the
+    /// way; turning spilled 1 to 5 % of the food (tests/eval/results). The default (the
+    /// simulator's workcell); a real workcell names its choice.
+    #[default]
+    Scoop,
 }
 
 impl Default for TransferRaw {
@@ -178,6 +196,7 @@ impl Default for TransferRaw {
             tip: [-0.30, -0.35, 0.40],
             yaw: 3.0,
             pitch: FRAC_PI_2,
+            heading: TransferHeading::Scoop,
         }
     }
 }
@@ -192,6 +211,8 @@ pub struct TransferPose {
     pub yaw: f64,
     /// Spoon pitch, rad (the dish stays up for 0.9..=1.65).
     pub pitch: f64,
+    /// Whether the spoon turns to `yaw` or keeps the scoop's heading.
+    pub heading: TransferHeading,
 }
 
 /// The checked bowl.
@@ -332,6 +353,7 @@ fn transfer(t: &TransferRaw) -> Result<TransferPose, FieldError> {
         yaw: in_range("transfer.yaw", t.yaw, -2.0 * PI, 2.0 * PI)?,
         // Outside this range the dish tips and the bite falls out.
         pitch: in_range("transfer.pitch", t.pitch, 0.9, 1.65)?,
+        heading: t.heading,
     })
 }
 

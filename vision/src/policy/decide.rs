@@ -347,16 +347,37 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
     }
 }
 
-/// The decision for deep food at DepthNet's depth `h` (m); `None` for a non-finite `h` (a
-/// network fault, never a clear bowl).
-pub fn decide_deep(h: f32, geometry: &BowlGeometry, params: &PolicyParams) -> Option<Decision> {
+/// Why a deep bowl is done.
+pub const DEEP_DONE: &str = "food level below the smallest scoopable depth, and the floor shows";
+/// Why a deep bowl with a low level is scooped once more.
+pub const DEEP_FLOOR_HIDDEN: &str =
+    "food level below the smallest scoopable depth, but food still hides the floor";
+
+/// The decision for deep food at DepthNet's depth `h` (m), with `floor_visible` the share of
+/// the bowl's floor TargetNet sees as bowl in the same frame (`None`: not looked at); `None`
+/// for a non-finite `h` (a network fault, never a clear bowl).
+///
+/// A level under `deep_clear_depth` ends the bowl only where the floor shows (at least
+/// `clear_floor_visible` of it, as for wide food): a last partial layer of yogurt reads as a
+/// few millimetres deep, and is scooped at the shallowest depth until the floor shows.
+pub fn decide_deep(
+    h: f32,
+    floor_visible: Option<f32>,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> Option<Decision> {
     if !h.is_finite() {
         return None;
     }
-    let (action, why) = if h < params.deep_clear_depth {
+    let floor_hidden = floor_visible.is_some_and(|v| v < params.clear_floor_visible);
+    let (action, why) = if h < params.deep_clear_depth && !floor_hidden {
+        (Action::BowlDone, DEEP_DONE)
+    } else if h < params.deep_clear_depth {
         (
-            Action::BowlDone,
-            "food level below the smallest scoopable depth",
+            Action::DirectScoop {
+                depth: params.min_scoop_depth.min(geometry.depth),
+            },
+            DEEP_FLOOR_HIDDEN,
         )
     } else {
         let depth = h.clamp(params.min_scoop_depth, geometry.depth);

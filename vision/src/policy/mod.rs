@@ -54,7 +54,9 @@
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
 //! missed still hides the floor, and is then scooped like jelly), or h below
-//! `policy.deep_clear_depth` (deep).
+//! `policy.deep_clear_depth` (deep) with the floor showing as for wide food (the pipeline runs
+//! TargetNet on such a frame; a low level over a hidden floor is scooped at
+//! `policy.min_scoop_depth`: a last partial layer of yogurt reads a few millimetres deep).
 //!
 //! A plan the controller refuses (for some headings the wrist cannot follow the stroke within
 //! the joint-jump limit) is not asked for again as it was: the pipeline
@@ -70,7 +72,7 @@ pub mod scene;
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
     decide_deep, decide_wide, jelly_turn, region_of, Action, Decision, PolicyParams, Region,
-    JELLY_SCOOP,
+    DEEP_DONE, DEEP_FLOOR_HIDDEN, JELLY_SCOOP,
 };
 pub use geometry::CameraView;
 pub use scene::{
