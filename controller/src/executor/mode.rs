@@ -6,6 +6,9 @@ use lava_bc::via_move::ViaMove;
 use lava_msg::ControllerState;
 
 /// Where the executor is in the feeding cycle. Times are motion-clock seconds.
+// The executing and moving modes carry their via moves inline (a few kB): the mode lives in
+// the executor, made once, and boxing it would allocate on the real-time thread.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
     /// Before the first step.
