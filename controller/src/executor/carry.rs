@@ -9,7 +9,7 @@
 //!
 //! A single joint move between the lift and the transfer pose tips the dish 10 to 15 degrees
 //! on the way, and turning the spoon's heading on the way spilled food in the bowl world
-//! (tests/eval/results/README.md). A UR arm cannot turn a level spoon far about the vertical
+//! (see the README). A UR arm cannot turn a level spoon far about the vertical
 //! without passing a wrist singularity: where every level path meets one (turning from the
 //! direct scoop's heading to the taught transfer heading) the carry is the plain joint move.
 //!

@@ -182,7 +182,7 @@ pub enum TransferHeading {
     Taught,
     /// The scoop's own heading: the spoon is carried level without turning (`yaw` is used only
     /// for a spoon that points straight down). In the bowl world this spills nothing on the
-    /// way; turning spilled 1 to 5 % of the food (tests/eval/results). The default (the
+    /// way; turning spilled 1 to 4 % of the food (config/workcell.toml says where). The default (the
     /// simulator's workcell); a real workcell names its choice.
     #[default]
     Scoop,
