@@ -332,14 +332,7 @@ impl Pipeline {
             || self.last_bowl.is_none()
             || self.deep_since_bowl + 1 >= self.bowl_refresh_deep;
         let (mut detections, mut scene) = if need_bowl {
-            let t = Instant::now();
-            let detections = self.nets.targetnet.detect(&image)?;
-            times.targetnet_ms = ms(t);
-            let t = Instant::now();
-            let scene = self.scene_of(&detections, &view)?;
-            times.policy_ms += ms(t);
-            self.last_bowl = Some(scene.bowl);
-            self.deep_since_bowl = 0;
+            let (detections, scene) = self.look_at_bowl(&image, &view, &mut times)?;
             (detections, Some(scene))
         } else {
             self.deep_since_bowl += 1;
@@ -361,14 +354,8 @@ impl Pipeline {
             times.depthnet_ms = ms(t);
             if scene.is_none() && depth.h_m < self.policy.deep_clear_depth {
                 // A low level ends the bowl only where the floor shows: look at it.
-                let t = Instant::now();
-                detections = self.nets.targetnet.detect(&image)?;
-                times.targetnet_ms = ms(t);
-                let t = Instant::now();
-                let s = self.scene_of(&detections, &view)?;
-                times.policy_ms += ms(t);
-                self.last_bowl = Some(s.bowl);
-                self.deep_since_bowl = 0;
+                let (d, s) = self.look_at_bowl(&image, &view, &mut times)?;
+                detections = d;
                 scene = Some(s);
             }
             let t = Instant::now();
@@ -420,6 +407,24 @@ impl Pipeline {
             times,
             pick,
         })
+    }
+
+    /// TargetNet on `image` and the scene it shows (timed into `times`); remembers the bowl.
+    fn look_at_bowl(
+        &mut self,
+        image: &Image,
+        view: &CameraView,
+        times: &mut StageTimes,
+    ) -> Result<(Vec<Detection>, Scene), DecideError> {
+        let t = Instant::now();
+        let detections = self.nets.targetnet.detect(image)?;
+        times.targetnet_ms = ms(t);
+        let t = Instant::now();
+        let scene = self.scene_of(&detections, view)?;
+        times.policy_ms += ms(t);
+        self.last_bowl = Some(scene.bowl);
+        self.deep_since_bowl = 0;
+        Ok((detections, scene))
     }
 
     fn scene_of(&self, detections: &[Detection], view: &CameraView) -> Result<Scene, DecideError> {
