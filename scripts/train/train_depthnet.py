@@ -5,8 +5,9 @@ The paper's network: conv blocks of 32, 64 and 128 filters (3x3, relu), each wit
 2x2 max pooling, dropout 0.25 after the conv stack, flatten, dense 32 relu, dropout 0.5, dense 1
 linear. Regresses the food depth h in metres (trained on a standardised target; the exported ONNX
 outputs metres). By default h is the depth the bowl was served at (`fill_depth_m`: the paper's
-three depth classes, 2, 4 and 5.5 cm); `--target level` regresses the measured settled level
-`depth_h_m` instead, which sits 4-5.5 mm below the 4 and 5.5 cm fills.
+three depth classes, 2, 4 and 5.5 cm); `--target level` (the shipped model) regresses the measured
+level `depth_h_m` instead, which sits 4-5.5 mm below the 4 and 5.5 cm fills and, in the part-eaten
+bowls of the dataset, follows the food down as a meal does.
 Trains on the seed-1 dataset, evaluates on the held-out seed-2 dataset, exports
 vision/models/depthnet.onnx, checks it with onnxruntime and writes vision/models/depthnet.card.toml.
 
@@ -36,8 +37,11 @@ LABEL_NOTES = {
     "fill": "h is regressed on fill_depth_m, the depth the bowl was served at (the paper's depth classes); "
             "mae_m is against the measured settled level depth_h_m, which sits 4-5.5 mm below the 4 and 5.5 cm "
             "fills, mae_fill_m against the fill",
-    "level": "h is regressed on the measured settled level depth_h_m, which sits 4-5.5 mm below the 4 and 5.5 cm "
-             "fills, so the bin metric (against the fill) is capped by bin_accuracy_of_true_depth",
+    "level": "h is regressed on the measured level depth_h_m (the 95th percentile of the food's tops), which sits "
+             "4-5.5 mm below the 4 and 5.5 cm fills; the dataset holds bowls as served and part-eaten ones "
+             "(part_eaten = 1: scoops taken out of the top, craters kept as a meal keeps them), so h follows the "
+             "level down a meal; the bin metrics (against the fill) count the bowls as served only, and a 5.5 cm "
+             "bowl's level (4.95 cm) sits near the 4.75 cm edge of its bin",
 }
 MEAN = [0.5, 0.5, 0.5]
 STD = [0.25, 0.25, 0.25]
@@ -69,6 +73,22 @@ class Exported(nn.Module):
 
 
 def metrics(pred: np.ndarray, rows: list[dict]) -> dict:
+    """MAE against the measured level on every image; the bin metrics (against the served fill) on
+    the bowls as served only: a part-eaten bowl's fill says nothing about its level."""
+    out = metrics_of(pred, rows)
+    eaten = np.array([r.get("part_eaten", "0") == "1" for r in rows])
+    if eaten.any():
+        served = metrics_of(pred[~eaten], [r for r, e in zip(rows, eaten) if not e])
+        out.update({k: v for k, v in served.items() if "bin_accuracy" in k})
+        out["served_n"] = int((~eaten).sum())
+        out["part_eaten_n"] = int(eaten.sum())
+        out["mae_m_served"] = served["mae_m"]
+        out["mae_m_part_eaten"] = float(np.abs(pred[eaten] - np.array(
+            [float(r["depth_h_m"]) for r, e in zip(rows, eaten) if e])).mean())
+    return out
+
+
+def metrics_of(pred: np.ndarray, rows: list[dict]) -> dict:
     depth = np.array([float(r["depth_h_m"]) for r in rows])
     fill = np.array([float(r["fill_depth_m"]) for r in rows])
     ok = np.isclose(C.nearest_bin(pred, BINS), fill, atol=1e-6)
@@ -171,7 +191,8 @@ def main() -> None:
     C.log(f"heldout: {m}")
     fill = np.array([float(r["fill_depth_m"]) for r in held_rows])
     wrong = [(r["file"], r["kind"], r["depth_h_m"], r["fill_depth_m"], round(float(p), 4))
-             for r, p, f in zip(held_rows, pred, fill) if not np.isclose(C.nearest_bin([p], BINS)[0], f)]
+             for r, p, f in zip(held_rows, pred, fill)
+             if r.get("part_eaten", "0") != "1" and not np.isclose(C.nearest_bin([p], BINS)[0], f)]
     if wrong:
         C.log(f"wrong bin ({len(wrong)}): {wrong[:40]}")
 
@@ -212,7 +233,7 @@ def main() -> None:
         training=dict(
             dataset=C.dataset_command(NAME, args.n_train, C.TRAIN_SEED),
             heldout=C.dataset_command(NAME, args.n_heldout, C.HELDOUT_SEED),
-            command=f"{C.PYTHON_CMD} scripts/train/train_{NAME}.py",
+            command=f"{C.PYTHON_CMD} scripts/train/train_{NAME}.py --target {args.target}",
             epochs=args.epochs, time_s=round(train_s, 1), machine=C.machine(),
             onnx_vs_torch_max_abs=float(f"{max_abs:.3g}"),
             batch=args.batch, optimizer=f"Adam, one-cycle lr max {args.lr}",
@@ -223,6 +244,7 @@ def main() -> None:
             onnx_mb=round(mb, 2)),
         metrics=dict(heldout_n=len(held_rows), **{k: round(v, 5) for k, v in m.items()},
                      target_bin_accuracy=0.95, target_met=bool(m["bin_accuracy"] >= 0.95), note=LABEL_NOTES[args.target],
+                     target_mae_m=0.005, target_mae_met=bool(m["mae_m"] <= 0.005),
                      bin_accuracy_onnx=round(m_ort["bin_accuracy"], 5), mae_m_onnx=round(m_ort["mae_m"], 5)),
     )
 

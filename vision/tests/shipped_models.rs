@@ -52,18 +52,23 @@ fn scoopnet_picks_the_primitive_of_rendered_bowls() {
 }
 
 #[test]
-fn depthnet_finds_the_fill_depth_bin_of_rendered_bowls() {
+fn depthnet_follows_the_food_level_of_rendered_bowls() {
+    // DepthNet's frames: bowls as served and part-eaten ones; h is the measured level (the
+    // card's bins are the served fills, which a level estimate of a 5.5 cm bowl, about 4.95 cm,
+    // sits near the edge of: the bin is not asked for here).
     let mut nets = networks().lock().unwrap();
-    let n = 12;
-    let mut right = 0;
+    let n = 16;
+    let (mut near, mut eaten) = (0, 0);
     for i in 0..n {
         let (img, s) = frame(Task::DepthNet, 7002, i);
         let e = nets.depthnet.estimate(&img).unwrap();
-        right += usize::from((e.bin_m - s.fill_depth).abs() < 1e-9);
+        near += usize::from((f64::from(e.h_m) - s.frame.truth.depth_h).abs() < 0.006);
+        eaten += usize::from(s.part_eaten);
     }
+    assert!(eaten > 0, "no part-eaten bowl among {n}");
     assert!(
-        right * 100 >= 70 * n as usize,
-        "depthnet right on {right} of {n}"
+        near * 100 >= 75 * n as usize,
+        "depthnet within 6 mm of the level on {near} of {n}"
     );
 }
 

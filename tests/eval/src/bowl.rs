@@ -202,6 +202,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                             t = rig.time_s(),
                             action = ?o.decision.action,
                             why = o.decision.why,
+                            level = rig.world.food_level(),
                             "decision"
                         );
                         delivery = Some((now + latency_ns, cmd, out));

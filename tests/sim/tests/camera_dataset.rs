@@ -83,13 +83,22 @@ fn scoopnet_and_depthnet_write_csv_labels() {
         assert_eq!(f[2], kind.primitive().name(), "{r}");
         assert!(d.join("s").join(f[0]).exists());
     }
-    write_dataset(&small(), Task::DepthNet, 3, 9, &d.join("d"), false).unwrap();
+    write_dataset(&small(), Task::DepthNet, 12, 9, &d.join("d"), false).unwrap();
     let csv = std::fs::read_to_string(d.join("d/labels.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next(),
+        Some("file,kind,depth_h_m,fill_depth_m,part_eaten")
+    );
+    let mut eaten = 0;
     for r in csv.lines().skip(1) {
         let f: Vec<&str> = r.split(',').collect();
         let (h, fill): (f64, f64) = (f[2].parse().unwrap(), f[3].parse().unwrap());
         assert!([0.02, 0.04, 0.055].contains(&fill), "{r}");
-        assert!(h > 0.0 && h < fill + 0.03, "{r}");
+        assert!(h >= 0.0 && h < fill + 0.03, "{r}");
+        assert!(h > 0.0 || f[4] == "1", "a served bowl has food: {r}");
+        assert!(f[4] == "0" || f[4] == "1", "{r}");
+        eaten += usize::from(f[4] == "1");
     }
+    assert!(eaten > 0 && eaten < 12, "{eaten} of 12 bowls part-eaten");
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -58,6 +58,8 @@ pub struct DepthSample {
     pub h_m: f64,
     /// Configured fill depth (the bin), m.
     pub fill_m: f64,
+    /// Part-eaten before its picture (`part_eaten` = 1; absent in older datasets: served).
+    pub part_eaten: bool,
 }
 
 /// One ground-truth instance.
@@ -139,6 +141,7 @@ fn read_csv(dir: &Path, path: &Path) -> Result<Dataset, DatasetError> {
     };
     let primitive = col("primitive");
     let depth = col("depth_h_m").zip(col("fill_depth_m"));
+    let part_eaten = col("part_eaten");
     let mut classes = Vec::new();
     let mut depths = Vec::new();
     for (i, rec) in reader.records().enumerate() {
@@ -167,6 +170,13 @@ fn read_csv(dir: &Path, path: &Path) -> Result<Dataset, DatasetError> {
                 kind,
                 h_m: num(h, "depth_h_m")?,
                 fill_m: num(f, "fill_depth_m")?,
+                part_eaten: match part_eaten.map(field) {
+                    None | Some("0") => false,
+                    Some("1") => true,
+                    Some(other) => {
+                        return Err(row_err(line, format!("part_eaten {other:?}: 0 or 1")))
+                    }
+                },
             });
         } else {
             return Err(row_err(

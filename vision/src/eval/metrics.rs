@@ -1,7 +1,8 @@
 //! The figures `lava-vision eval` reports, defined once here and in the model cards:
 //! * ScoopNet accuracy: the decision (deep if `p_deep >= threshold`) equals the label;
 //! * DepthNet bin accuracy: the card's bin nearest the estimate equals the configured fill
-//!   depth; MAE: |estimate - measured level h|;
+//!   depth, over the bowls as served (a part-eaten bowl's fill is not its level); MAE:
+//!   |estimate - measured level h|, over every image and over the part-eaten ones;
 //! * TargetNet: chunk and jelly-region precision, recall and F1 from a one-to-one matching at
 //!   mask IoU >= 0.5 (ground-truth chunks of at least [`MIN_CHUNK_AREA_PX`] visible pixels
 //!   count: slivers between soup droplets do not), the mean IoU of the matches, the bowl IoU;

@@ -60,10 +60,14 @@ pub enum EvalReport {
     DepthNet {
         /// Images.
         images: usize,
-        /// Estimate in the right bin.
+        /// Estimate in the right bin (the served fill), over the bowls as served.
         bin_accuracy: f64,
-        /// Mean absolute error against the measured level, m.
+        /// Mean absolute error against the measured level, m, over every image.
         mae_m: f64,
+        /// Part-eaten bowls among the images.
+        part_eaten: usize,
+        /// Mean absolute error over the part-eaten bowls, m (0 without any).
+        mae_part_eaten_m: f64,
     },
     /// TargetNet (definitions: [`targetnet`]).
     TargetNet {
@@ -120,10 +124,15 @@ impl EvalReport {
                 images,
                 bin_accuracy,
                 mae_m,
+                part_eaten,
+                mae_part_eaten_m,
             } => format!(
-                "depthnet: right depth bin {:.1} % over {images} images, MAE {:.1} mm",
+                "depthnet: right depth bin {:.1} % over {} bowls as served, MAE {:.1} mm over \
+                 {images} images ({part_eaten} part-eaten: {:.1} mm)",
                 bin_accuracy * 100.0,
-                mae_m * 1000.0
+                images - part_eaten,
+                mae_m * 1000.0,
+                mae_part_eaten_m * 1000.0
             ),
             EvalReport::TargetNet {
                 images,
@@ -220,19 +229,26 @@ pub fn evaluate(
         }
         Dataset::DepthNet(samples) => {
             let mut bins = Counts::default();
-            let mut mae = Mean::default();
+            let (mut mae, mut mae_eaten) = (Mean::default(), Mean::default());
             let net = nets.depthnet()?;
             for s in &samples {
                 let img = Image::read(&s.image)?;
                 let e = net.estimate(&img).map_err(infer(&s.image))?;
-                bins.add((e.bin_m - s.fill_m).abs() < 1e-6);
-                mae.add((e.h_m as f64 - s.h_m).abs());
+                let err = (e.h_m as f64 - s.h_m).abs();
+                mae.add(err);
+                if s.part_eaten {
+                    mae_eaten.add(err);
+                } else {
+                    bins.add((e.bin_m - s.fill_m).abs() < 1e-6);
+                }
                 bar.inc(1);
             }
             EvalReport::DepthNet {
-                images: bins.total,
+                images: samples.len(),
                 bin_accuracy: bins.ratio(),
                 mae_m: mae.value(),
+                part_eaten: samples.len() - bins.total,
+                mae_part_eaten_m: mae_eaten.value(),
             }
         }
         Dataset::TargetNet(samples) => {

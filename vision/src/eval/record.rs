@@ -40,10 +40,13 @@ fn table(r: &EvalReport, dataset: &Path, command: &str) -> String {
             images,
             bin_accuracy,
             mae_m,
+            part_eaten,
+            mae_part_eaten_m,
         } => {
             let _ = writeln!(
                 t,
-                "images = {images}\nbin_accuracy = {bin_accuracy:.4}\nmae_m = {mae_m:.5}"
+                "images = {images}\nbin_accuracy = {bin_accuracy:.4}\nmae_m = {mae_m:.5}\n\
+                 part_eaten = {part_eaten}\nmae_m_part_eaten = {mae_part_eaten_m:.5}"
             );
         }
         EvalReport::TargetNet {

@@ -10,8 +10,9 @@
 //!   `jelly`; one annotation per visible instance, but one per frame for jelly: the whole
 //!   visible jelly region, every cube merged; `segmentation` as uncompressed RLE in
 //!   column-major order, `bbox` `[x, y, w, h]`, `area` in pixels);
-//! * depthnet: `labels.csv` with `file,kind,depth_h_m,fill_depth_m` (the measured food level and
-//!   the configured fill, the paper's 0.02, 0.04 or 0.055 m).
+//! * depthnet: `labels.csv` with `file,kind,depth_h_m,fill_depth_m,part_eaten` (the measured food
+//!   level, the configured fill, the paper's 0.02, 0.04 or 0.055 m, and 1 where the bowl was
+//!   part-eaten before its picture: scoops taken out of the top, the rest settled).
 //!
 //! Invariants: sample `i` depends only on `(seed, i)` (so the same seed gives the same files,
 //! and a larger `n` extends a smaller one); files are written only under `DIR`.

@@ -3,7 +3,10 @@
 //!
 //! Owns [`Sample`] and [`make`]. Invariants: everything is drawn from `(seed, index)` alone;
 //! the food kinds and depths follow the task (ScoopNet: every kind; TargetNet: chunk kinds and
-//! jelly; DepthNet: the deep kinds (cereal, water, yogurt) at the paper's 0.02, 0.04 and 0.055 m).
+//! jelly; DepthNet: the deep kinds (cereal, water, yogurt) at the paper's 0.02, 0.04 and 0.055 m,
+//! of which [`DEPLETED_SHARE`] are part-eaten: a few scoops taken out of the top, craters left as
+//! a meal leaves them, so that DepthNet sees the levels a meal passes through, not only the
+//! served ones).
 
 use crate::camera::{CameraModel, Frame, Randomisation};
 use crate::dataset::Task;
@@ -20,6 +23,12 @@ pub const DEPTHS: [f64; 3] = [0.02, 0.04, 0.055];
 /// Physics steps that settle a new scene before it is photographed.
 pub const SETTLE_STEPS: usize = 100;
 
+/// The share of DepthNet's samples that are part-eaten bowls.
+pub const DEPLETED_SHARE: f64 = 0.6;
+
+/// Physics steps that settle a part-eaten bowl after its scoops.
+pub const DEPLETED_SETTLE_STEPS: usize = 250;
+
 /// One rendered sample.
 #[derive(Debug, Clone)]
 pub struct Sample {
@@ -27,6 +36,8 @@ pub struct Sample {
     pub frame: Frame,
     /// The configured fill depth, m (0 for chunk-only kinds).
     pub fill_depth: f64,
+    /// A DepthNet bowl part-eaten before its picture ([`DEPLETED_SHARE`] of them).
+    pub part_eaten: bool,
 }
 
 /// The seed of sample `index` of a dataset seeded `seed`.
@@ -79,9 +90,30 @@ pub fn make(base: &WorldConfig, task: Task, seed: u64, index: u64) -> Result<Sam
     let [x, y, z, _] = cfg.bowl.pose;
     let height = rng.gen_range(0.28..0.36);
     let yaw = rng.gen_range(-0.3..0.3);
+    let part_eaten = task == Task::DepthNet && rng.gen_bool(DEPLETED_SHARE);
+    if part_eaten {
+        deplete(&mut world, &mut rng);
+    }
     let flange = cam.flange_looking_down(&Point3::new(x, y, z), height, yaw);
     Ok(Sample {
         frame: Frame::capture(&world, &cam, &flange, &look),
         fill_depth: cfg.food.depth,
+        part_eaten,
     })
+}
+
+/// Eats a bowl part-way: one to ten spoon-sized scoops out of the top of the food, each
+/// somewhere over the floor and 0.8 to 4 cm deep, then runs the world on (what moves settles;
+/// the sleeping bed keeps its craters, as in a meal).
+fn deplete(world: &mut BowlWorld, rng: &mut ChaCha8Rng) {
+    let floor = world.config().bowl.floor_radius;
+    for _ in 0..rng.gen_range(1..=10) {
+        let r = floor * 0.8 * rng.gen::<f64>().sqrt();
+        let a = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let cut = rng.gen_range(0.008..0.04);
+        let width = rng.gen_range(0.015..0.04);
+        let level = world.food_level();
+        world.scoop_out(r * a.cos(), r * a.sin(), width, level - cut);
+    }
+    world.settle(DEPLETED_SETTLE_STEPS);
 }

@@ -83,10 +83,11 @@ pub fn write_dataset(
         match task {
             Task::ScoopNet => rows.push(format!("{name},{},{}", t.kind.name(), t.primitive.name())),
             Task::DepthNet => rows.push(format!(
-                "{name},{},{:.4},{:.3}",
+                "{name},{},{:.4},{:.3},{}",
                 t.kind.name(),
                 t.depth_h,
-                sample.fill_depth
+                sample.fill_depth,
+                u8::from(sample.part_eaten)
             )),
             Task::TargetNet => coco.add(&name, f),
         }
@@ -106,7 +107,7 @@ pub fn write_dataset(
             let header = if task == Task::ScoopNet {
                 "file,kind,primitive"
             } else {
-                "file,kind,depth_h_m,fill_depth_m"
+                "file,kind,depth_h_m,fill_depth_m,part_eaten"
             };
             let mut file = std::fs::File::create(&path).map_err(io(&path))?;
             writeln!(file, "{header}").map_err(io(&path))?;

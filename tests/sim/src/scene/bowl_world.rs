@@ -254,6 +254,31 @@ impl BowlWorld {
         });
     }
 
+    /// Takes loose food out of the bowl as a scoop would, for a dataset's part-eaten bowl:
+    /// every loose body (no chunk) whose centre is within `radius` (m) of the bowl-frame
+    /// vertical line through `(x, y)` and above `floor_z` (m, bowl frame) is marked eaten and
+    /// disabled, as a bite's food is, but no bite is recorded (so the tally's `eaten` no longer
+    /// sums the missing food: datasets only, never a meal). Sleeping food around the hole is
+    /// not woken: it keeps the crater, as a bed the spoon has left does. Returns how many.
+    pub fn scoop_out(&mut self, x: f64, y: f64, radius: f64, floor_z: f64) -> usize {
+        let take: Vec<usize> = (0..self.food.len())
+            .filter(|&i| {
+                let b = &self.food[i];
+                let p = self.bowl.to_bowl(&self.food_centre(b));
+                !b.eaten && b.chunk.is_none() && p.z > floor_z && (p.x - x).hypot(p.y - y) <= radius
+            })
+            .collect();
+        for &i in &take {
+            let body = &mut self.food[i];
+            body.eaten = true;
+            let rb = &mut self.physics.bodies[body.handle];
+            rb.set_linvel(rapier3d::math::Vector::ZERO, false);
+            rb.set_angvel(rapier3d::math::Vector::ZERO, false);
+            rb.set_enabled(false);
+        }
+        take.len()
+    }
+
     /// Times a person turned the bowl ([`BowlWorld::rotate_contents`]).
     pub fn interventions(&self) -> usize {
         self.interventions
