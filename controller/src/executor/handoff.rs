@@ -79,9 +79,10 @@ pub struct PlanReady {
     /// The lift: from `end_q` straight up `lift_height` while the dish turns to the carry
     /// orientation (level, tip raised by `carry_tilt`), through joints solved along it.
     pub lift: ViaMove,
-    /// The carry: from the lift's end to the bite-transfer pose along a straight tip path,
-    /// the dish level and tipped back all the way while its heading turns to the transfer
-    /// pose's, through joints solved along it (a single joint move would tip the dish).
+    /// The carry: from the lift's end to the bite-transfer pose, the dish level and tipped
+    /// back all the way, through joints solved along the fastest of the carry planner's tip
+    /// paths; the plain joint move where no level path is fast enough
+    /// ([`CarryPlanner::plan`](super::carry::CarryPlanner::plan)).
     pub carry: ViaMove,
 }
 
