@@ -13,7 +13,7 @@
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
     build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, jelly_turn, Action,
-    BowlEstimate, BowlGeometry, CameraView, Decision, LavaLow, LavaLowParams, Observation,
+    BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, LavaLow, LavaLowParams, Observation,
     ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams, JELLY_SCOOP,
 };
 use crate::preprocess::Image;
@@ -161,6 +161,8 @@ pub struct Pipeline {
     jelly_strokes: u32,
     /// Whether the last decision was a jelly scoop.
     last_was_jelly: bool,
+    /// How much deeper than h LAVA's direct scoops go this bowl.
+    dig: DeepDig,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -195,6 +197,7 @@ impl Pipeline {
             refused_in_a_row: 0,
             jelly_strokes: 0,
             last_was_jelly: false,
+            dig: DeepDig::new(PolicyParams::from_config(policy).dig),
         }
     }
 
@@ -283,6 +286,7 @@ impl Pipeline {
         self.refused_in_a_row = 0;
         self.jelly_strokes = 0;
         self.last_was_jelly = false;
+        self.dig.new_bowl();
         self.lava_low.new_bowl();
     }
 
@@ -299,11 +303,14 @@ impl Pipeline {
         if self.last_was_jelly {
             self.jelly_strokes = self.jelly_strokes.saturating_add(1);
         }
+        self.dig.scoop_done();
     }
 
     /// Decides for one frame.
     pub fn decide(&mut self, frame: &FrameView) -> Result<Outcome, DecideError> {
         let mut times = StageTimes::default();
+        // Only a direct scoop decided on this frame counts toward the dig once it is done.
+        self.dig.decided(None);
         let t = Instant::now();
         let image = check_frame(frame)?;
         let view = CameraView::new(frame.intrinsics, &frame.camera_pose)
@@ -360,11 +367,19 @@ impl Pipeline {
             }
             let t = Instant::now();
             let floor_visible = scene.as_ref().and_then(|s| s.floor_visible);
-            let decision = decide_deep(depth.h_m, floor_visible, &self.geometry, &self.policy)
-                .ok_or(DecideError::NotFinite {
-                    net: "depthnet",
-                    what: "depth",
-                })?;
+            let decision = decide_deep(
+                depth.h_m,
+                floor_visible,
+                self.dig.dig(),
+                &self.geometry,
+                &self.policy,
+            )
+            .ok_or(DecideError::NotFinite {
+                net: "depthnet",
+                what: "depth",
+            })?;
+            let scooped = matches!(decision.action, Action::DirectScoop { .. });
+            self.dig.decided(scooped.then_some(depth.h_m));
             times.policy_ms += ms(t);
             (decision, Some(depth))
         } else {

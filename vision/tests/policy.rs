@@ -197,11 +197,11 @@ fn an_empty_bowl_is_done_and_deep_food_follows_depthnet() {
         decide_wide(&s, &r.geometry, &r.params).action,
         Action::BowlDone
     );
-    let d = decide_deep(0.04, None, &r.geometry, &r.params).unwrap();
+    let d = decide_deep(0.04, None, 0.0, &r.geometry, &r.params).unwrap();
     assert_eq!(d.action, Action::DirectScoop { depth: 0.04 });
-    let d = decide_deep(0.013, None, &r.geometry, &r.params).unwrap();
+    let d = decide_deep(0.013, None, 0.0, &r.geometry, &r.params).unwrap();
     assert_eq!(d.action, Action::DirectScoop { depth: 0.013 });
-    let d = decide_deep(0.009, None, &r.geometry, &r.params).unwrap();
+    let d = decide_deep(0.009, None, 0.0, &r.geometry, &r.params).unwrap();
     assert_eq!(
         d.action,
         Action::DirectScoop {
@@ -209,12 +209,12 @@ fn an_empty_bowl_is_done_and_deep_food_follows_depthnet() {
         }
     );
     assert_eq!(
-        decide_deep(0.002, None, &r.geometry, &r.params)
+        decide_deep(0.002, None, 0.0, &r.geometry, &r.params)
             .unwrap()
             .action,
         Action::BowlDone
     );
-    assert!(decide_deep(f32::NAN, None, &r.geometry, &r.params).is_none());
+    assert!(decide_deep(f32::NAN, None, 0.0, &r.geometry, &r.params).is_none());
 }
 
 #[test]
@@ -222,18 +222,38 @@ fn a_low_deep_level_over_a_hidden_floor_is_scooped_at_the_shallowest_depth_not_d
     let r = rig();
     let clear = r.params.clear_floor_visible;
     let low = r.params.deep_clear_depth * 0.5;
-    let d = decide_deep(low, Some(clear - 0.2), &r.geometry, &r.params).unwrap();
+    let d = decide_deep(low, Some(clear - 0.2), 0.0, &r.geometry, &r.params).unwrap();
     assert_eq!(
         d.action,
         Action::DirectScoop {
             depth: r.params.min_scoop_depth
         }
     );
-    let d = decide_deep(low, Some(clear + 0.05), &r.geometry, &r.params).unwrap();
+    let d = decide_deep(low, Some(clear + 0.05), 0.0, &r.geometry, &r.params).unwrap();
     assert_eq!(d.action, Action::BowlDone);
     // A level worth a scoop is scooped whatever the floor shows.
-    let d = decide_deep(0.03, Some(1.0), &r.geometry, &r.params).unwrap();
+    let d = decide_deep(0.03, Some(1.0), 0.0, &r.geometry, &r.params).unwrap();
     assert_eq!(d.action, Action::DirectScoop { depth: 0.03 });
+}
+
+#[test]
+fn a_dig_sends_the_direct_scoop_deeper_than_h_but_never_under_the_shallowest_depth() {
+    let r = rig();
+    let depth_of = |h: f32, dig: f32| match decide_deep(h, None, dig, &r.geometry, &r.params)
+        .unwrap()
+        .action
+    {
+        Action::DirectScoop { depth } => depth,
+        other => panic!("{other:?}"),
+    };
+    assert!((depth_of(0.043, 0.01) - 0.033).abs() < 1e-6);
+    assert_eq!(depth_of(0.02, 0.03), r.params.min_scoop_depth);
+    // A dig that is not a number, or negative, is no dig.
+    assert_eq!(depth_of(0.043, f32::NAN), 0.043);
+    assert_eq!(depth_of(0.043, -0.01), 0.043);
+    // A level under the clear depth over a bare floor is done, whatever the dig.
+    let done = decide_deep(0.002, Some(1.0), 0.02, &r.geometry, &r.params).unwrap();
+    assert_eq!(done.action, Action::BowlDone);
 }
 
 #[test]

@@ -166,6 +166,15 @@ pub struct PolicyRaw {
     pub bowl_refresh_deep: i64,
     /// Wide food: the bowl is clear only when at least this share of its floor shows as bowl.
     pub clear_floor_visible: f64,
+    /// Deep food: LAVA digs deeper than h when h has fallen less than `dig_min_drop` over this
+    /// many direct scoops.
+    pub dig_window: i64,
+    /// Deep food: the fall in h over `dig_window` scoops that counts as progress, m.
+    pub dig_min_drop: f64,
+    /// Deep food: how much deeper each stall sends the direct scoops, m.
+    pub dig_step: f64,
+    /// Deep food: the deepest dig below h, m.
+    pub dig_max: f64,
 }
 
 impl Default for PolicyRaw {
@@ -184,6 +193,10 @@ impl Default for PolicyRaw {
             min_bowl_area_px: 5000.0,
             bowl_refresh_deep: 3,
             clear_floor_visible: 0.85,
+            dig_window: 3,
+            dig_min_drop: 0.002,
+            dig_step: 0.005,
+            dig_max: 0.03,
         }
     }
 }
@@ -234,6 +247,14 @@ pub struct PolicyParams {
     pub bowl_refresh_deep: u32,
     /// Wide food: share of the floor that must show for the bowl to be clear.
     pub clear_floor_visible: f64,
+    /// Deep food: direct scoops per progress check of h.
+    pub dig_window: u32,
+    /// Deep food: the fall in h that counts as progress, m.
+    pub dig_min_drop: f64,
+    /// Deep food: the dig's step, m.
+    pub dig_step: f64,
+    /// Deep food: the deepest dig, m.
+    pub dig_max: f64,
 }
 
 impl Default for PolicyParams {
@@ -402,6 +423,10 @@ impl PolicyRaw {
                 0.0,
                 1.0,
             )?,
+            dig_window: int_in_range("policy.dig_window", self.dig_window, 1, 15)? as u32,
+            dig_min_drop: in_range("policy.dig_min_drop", self.dig_min_drop, 0.0, 0.05)?,
+            dig_step: in_range("policy.dig_step", self.dig_step, 0.0, 0.05)?,
+            dig_max: in_range("policy.dig_max", self.dig_max, 0.0, 0.06)?,
         })
     }
 }

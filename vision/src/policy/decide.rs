@@ -7,6 +7,7 @@
 //! action is finite and inside the planner's domain (delta on the floor, a positive push that
 //! ends near the centre, a depth in the bowl); angles are in `(-pi, pi]`.
 
+use super::dig::DigParams;
 use super::scene::{BowlGeometry, Food, ObservedClass, Scene};
 use glam::Vec2;
 use std::f32::consts::PI;
@@ -121,6 +122,8 @@ pub struct PolicyParams {
     pub stroke_width: f32,
     /// Wide food: the bowl is clear only when at least this share of its floor shows.
     pub clear_floor_visible: f32,
+    /// Deep food: when LAVA's direct scoops go deeper than h.
+    pub dig: DigParams,
 }
 
 impl PolicyParams {
@@ -140,6 +143,12 @@ impl PolicyParams {
             jelly_delta: 0.03,
             stroke_width: 0.035,
             clear_floor_visible: p.clear_floor_visible as f32,
+            dig: DigParams {
+                window: p.dig_window as usize,
+                min_drop: p.dig_min_drop as f32,
+                step: p.dig_step as f32,
+                max: p.dig_max as f32,
+            },
         }
     }
 }
@@ -354,8 +363,9 @@ pub const DEEP_FLOOR_HIDDEN: &str =
     "food level below the smallest scoopable depth, but food still hides the floor";
 
 /// The decision for deep food at DepthNet's depth `h` (m), with `floor_visible` the share of
-/// the bowl's floor TargetNet sees as bowl in the same frame (`None`: not looked at); `None`
-/// for a non-finite `h` (a network fault, never a clear bowl).
+/// the bowl's floor TargetNet sees as bowl in the same frame (`None`: not looked at), and the
+/// scoop sent `dig` (m) deeper than h (see [`super::dig`]); `None` for a non-finite `h` (a
+/// network fault, never a clear bowl).
 ///
 /// A level under `deep_clear_depth` ends the bowl only where the floor shows (at least
 /// `clear_floor_visible` of it, as for wide food): a last partial layer of yogurt reads as a
@@ -363,6 +373,7 @@ pub const DEEP_FLOOR_HIDDEN: &str =
 pub fn decide_deep(
     h: f32,
     floor_visible: Option<f32>,
+    dig: f32,
     geometry: &BowlGeometry,
     params: &PolicyParams,
 ) -> Option<Decision> {
@@ -380,7 +391,8 @@ pub fn decide_deep(
             DEEP_FLOOR_HIDDEN,
         )
     } else {
-        let depth = h.clamp(params.min_scoop_depth, geometry.depth);
+        let dig = if dig.is_finite() { dig.max(0.0) } else { 0.0 };
+        let depth = (h - dig).clamp(params.min_scoop_depth, geometry.depth);
         (
             Action::DirectScoop { depth },
             "direct scoop at the food's depth",

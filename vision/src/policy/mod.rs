@@ -8,6 +8,7 @@
 //! - [`scene`]: masks -> the bowl's centre and each piece of food's centroid, extent and area
 //!   in the bowl frame;
 //! - [`decide`]: the subregions, the target and the primitive;
+//! - [`dig`]: how much deeper than h the next direct scoop goes;
 //! - [`baselines`]: the paper's LAVA-low and FTS on the same scene and low level.
 //!
 //! # The paper's words, and what we chose
@@ -49,7 +50,10 @@
 //! (`decide::jelly_turn`: 0, +45, -45, +90, ... degrees), so that the strokes work around the
 //! whole wall instead of pushing cubes into one stretch of it 60 times (the paper does not
 //! say; LAVA-low reaches the rest of the wall by having the bowl turned). Deep food (DepthNet's h) is a direct scoop at depth h (at least
-//! `policy.min_scoop_depth`).
+//! `policy.min_scoop_depth`), sent deeper ([`dig`]: `policy.dig_step` per stall, up to
+//! `policy.dig_max`) once h has fallen less than `policy.dig_min_drop` over
+//! `policy.dig_window` direct scoops: the scoop's one path leaves a crater in the centre that
+//! DepthNet, reading the food around it, barely sees (the paper does not say).
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
@@ -66,6 +70,7 @@
 pub mod baselines;
 pub mod circle;
 pub mod decide;
+pub mod dig;
 pub mod geometry;
 pub mod scene;
 
@@ -74,6 +79,7 @@ pub use decide::{
     decide_deep, decide_wide, jelly_turn, region_of, Action, Decision, PolicyParams, Region,
     DEEP_DONE, DEEP_FLOOR_HIDDEN, JELLY_SCOOP,
 };
+pub use dig::{DeepDig, DigParams};
 pub use geometry::CameraView;
 pub use scene::{
     build_scene, build_scene_in, scene_from_positions, BowlEstimate, BowlGeometry, Food,
