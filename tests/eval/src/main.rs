@@ -169,7 +169,7 @@ fn main() -> anyhow::Result<()> {
             };
             let t = lava_eval::watch::watch(&w)?;
             println!(
-                "tally: {} after {:.0} s, {} bites, eaten {:.0} %, spilled {:.1} %; report in {}",
+                "tally: {} after {:.0} s, {} bites, eaten {:.0} %, spilled {:.1} %, {} of {} chunks broken; report in {}",
                 t["outcome"].as_str().unwrap_or("?"),
                 t["time"].as_f64().unwrap_or(0.0),
                 t["bites"].as_array().map_or(0, Vec::len),
@@ -179,6 +179,8 @@ fn main() -> anyhow::Result<()> {
                 t["spilled"].as_f64().unwrap_or(0.0)
                     / t["initial"].as_f64().unwrap_or(1.0).max(1e-12)
                     * 100.0,
+                t["chunks_broken"].as_u64().unwrap_or(0),
+                t["chunks"].as_u64().unwrap_or(0),
                 out.join("report.md").display()
             );
             Ok(())
