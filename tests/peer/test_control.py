@@ -239,7 +239,9 @@ def test_servoj_stream_moves_the_arm(fresh_sim, peer):
         f"{res['n_calls'] - res['n_true']} of {res['n_calls']} servoJ calls returned False "
         f"(first at call {res['first_false']})\n{info}"
     )
-    assert res["stream_s"] < 3.5, f"1000 servoJ at 500 Hz took {res['stream_s']:.2f} s (servoJ blocked?)\n{info}"
+    # 2 s nominal; a host that steals CPU (seen: 50 % steal) stretches the client's own loop to
+    # 3.7 s, so the bound is 5 s: a servoJ waiting on each reply blocks far longer.
+    assert res["stream_s"] < 5.0, f"1000 servoJ at 500 Hz took {res['stream_s']:.2f} s (servoJ blocked?)\n{info}"
     assert res["runtime_during"] == [2], f"runtime_state while servoing: {res['runtime_during']}\n{info}"
     assert res["stamps_distinct"] >= 600, f"receive side saw only {res['stamps_distinct']} states in 2 s (want > 300 per s)\n{info}"
 
