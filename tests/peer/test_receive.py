@@ -49,12 +49,18 @@ MIN_DISTINCT_500HZ_PER_S = 300
 
 
 def _is_500hz(summary, seconds: float) -> bool:
+    """A 500 Hz stream over a poll of `seconds` of wall time. The rate is taken over the span of
+    controller time the stream covered, which must be at least half the poll: lava-sim does not
+    make up late periods, so on a host that steals CPU its clock falls behind the wall."""
     step = summary["min_step"]
+    span = (summary["last"] or 0.0) - (summary["first"] or 0.0)
     return (
-        summary["distinct"] >= MIN_DISTINCT_500HZ_PER_S * seconds
+        span >= 0.5 * seconds
+        and summary["distinct"] >= MIN_DISTINCT_500HZ_PER_S * span
         and summary["increasing"]
         and step is not None
         and abs(step - 0.002) < 0.0005
+        and summary["max_step"] < 0.1
     )
 
 
@@ -179,8 +185,8 @@ def test_several_receivers_at_once(sim, peer):
         span = (r["last"] or 0.0) - (r["first"] or 0.0)
         assert span >= 0.5, f"receiver {i}'s stream covered {span:.3f} s of 1 s with 3 clients\n{info}"
         assert r["max_step"] < 0.1, f"receiver {i}'s stream has a {r['max_step']:.3f} s gap\n{info}"
-    assert _is_500hz(r1, r1["last"] - r1["first"]), f"receiver 1 (500 Hz) stalled with 3 clients\n{info}"
-    assert _is_500hz(r2, r2["last"] - r2["first"]), f"receiver 2 (500 Hz) stalled with 3 clients\n{info}"
+    assert _is_500hz(r1, 1.0), f"receiver 1 (500 Hz) stalled with 3 clients\n{info}"
+    assert _is_500hz(r2, 1.0), f"receiver 2 (500 Hz) stalled with 3 clients\n{info}"
     r3_hz = r3["distinct"] / (r3["last"] - r3["first"])
     assert r3["increasing"] and 90 <= r3_hz <= 150 and abs(r3["min_step"] - 0.008) < 0.001, (
         f"receiver 3 asked for 125 Hz and got {r3_hz:.0f} updates per s\n{info}"
@@ -194,7 +200,7 @@ def test_several_receivers_at_once(sim, peer):
     assert min(a_span) >= 0.25 and max(a["max_step"] for a in (a1, a3)) < 0.1, (
         f"a client leaving stalled the others\n{info}"
     )
-    assert _is_500hz(a1, a_span[0]) and a3["distinct"] >= 90 * a_span[1], (
+    assert _is_500hz(a1, 0.5) and a3["distinct"] >= 90 * a_span[1], (
         f"a client leaving disturbed the others\n{info}"
     )
     assert all(res["connected"]), f"a receiver dropped its connection\n{info}"
