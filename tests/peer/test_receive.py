@@ -48,19 +48,28 @@ def _stamp_summary(stamps):
 MIN_DISTINCT_500HZ_PER_S = 300
 
 
+def _span(summary) -> float:
+    """Controller time (s) between a stream's first and last stamp."""
+    return (summary["last"] or 0.0) - (summary["first"] or 0.0)
+
+
+def _no_gap(summary) -> bool:
+    return summary["max_step"] is not None and summary["max_step"] < 0.1
+
+
 def _is_500hz(summary, seconds: float) -> bool:
     """A 500 Hz stream over a poll of `seconds` of wall time. The rate is taken over the span of
     controller time the stream covered, which must be at least half the poll: lava-sim does not
     make up late periods, so on a host that steals CPU its clock falls behind the wall."""
     step = summary["min_step"]
-    span = (summary["last"] or 0.0) - (summary["first"] or 0.0)
+    span = _span(summary)
     return (
         span >= 0.5 * seconds
         and summary["distinct"] >= MIN_DISTINCT_500HZ_PER_S * span
         and summary["increasing"]
         and step is not None
         and abs(step - 0.002) < 0.0005
-        and summary["max_step"] < 0.1
+        and _no_gap(summary)
     )
 
 
@@ -177,17 +186,12 @@ def test_several_receivers_at_once(sim, peer):
         f"first receiver's data fell {lag:.3f} s behind while two more clients connected\n{info}"
     )
     r1, r2, r3 = res["together"]
-    # Rates over the span of controller time the stream covered: on a 2-core machine three
-    # polling clients starve the simulator's tick thread, whose clock then falls behind the
-    # wall (seen: 0.69 s in 1 s, every stamp still 2 ms apart); a stalled receiver shows as a
-    # gap in its own stream.
-    for i, r in enumerate((r1, r2, r3), start=1):
-        span = (r["last"] or 0.0) - (r["first"] or 0.0)
-        assert span >= 0.5, f"receiver {i}'s stream covered {span:.3f} s of 1 s with 3 clients\n{info}"
-        assert r["max_step"] < 0.1, f"receiver {i}'s stream has a {r['max_step']:.3f} s gap\n{info}"
+    # Rates over the span of controller time the stream covered (see `_is_500hz`; seen: three
+    # polling clients on 2 starved cores, 0.69 s of controller time in 1 s, stamps 2 ms apart).
     assert _is_500hz(r1, 1.0), f"receiver 1 (500 Hz) stalled with 3 clients\n{info}"
     assert _is_500hz(r2, 1.0), f"receiver 2 (500 Hz) stalled with 3 clients\n{info}"
-    r3_hz = r3["distinct"] / (r3["last"] - r3["first"])
+    assert _span(r3) >= 0.5 and _no_gap(r3), f"receiver 3 (125 Hz) stalled with 3 clients\n{info}"
+    r3_hz = r3["distinct"] / _span(r3)
     assert r3["increasing"] and 90 <= r3_hz <= 150 and abs(r3["min_step"] - 0.008) < 0.001, (
         f"receiver 3 asked for 125 Hz and got {r3_hz:.0f} updates per s\n{info}"
     )
@@ -196,11 +200,8 @@ def test_several_receivers_at_once(sim, peer):
     assert res["clock_skew"] < 0.05, f"clients see different controller clocks ({res['clock_skew']:.3f} s)\n{info}"
     assert res["q_diff_r1_r2"] < 1e-6, f"clients see different actual_q\n{info}"
     a1, a3 = res["after_r2_left"]
-    a_span = [(a["last"] or 0.0) - (a["first"] or 0.0) for a in (a1, a3)]
-    assert min(a_span) >= 0.25 and max(a["max_step"] for a in (a1, a3)) < 0.1, (
-        f"a client leaving stalled the others\n{info}"
-    )
-    assert _is_500hz(a1, 0.5) and a3["distinct"] >= 90 * a_span[1], (
+    assert _span(a3) >= 0.25 and _no_gap(a3), f"a client leaving stalled the others\n{info}"
+    assert _is_500hz(a1, 0.5) and a3["distinct"] >= 90 * _span(a3), (
         f"a client leaving disturbed the others\n{info}"
     )
     assert all(res["connected"]), f"a receiver dropped its connection\n{info}"

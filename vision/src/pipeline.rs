@@ -176,11 +176,12 @@ impl Pipeline {
         workcell: &WorkcellConfig,
         policy: &lava_config::vision::PolicyParams,
     ) -> Pipeline {
+        let params = PolicyParams::from_config(policy);
         Pipeline {
             nets,
             geometry: BowlGeometry::from_workcell(workcell),
             scene: SceneParams::from_config(policy),
-            policy: PolicyParams::from_config(policy),
+            policy: params,
             kind: PolicyKind::Lava,
             lava_low: LavaLow::new(LavaLowParams::default()),
             bowl_refresh_deep: policy.bowl_refresh_deep.max(1),
@@ -197,7 +198,7 @@ impl Pipeline {
             refused_in_a_row: 0,
             jelly_strokes: 0,
             last_was_jelly: false,
-            dig: DeepDig::new(PolicyParams::from_config(policy).dig),
+            dig: DeepDig::new(params.dig),
         }
     }
 
