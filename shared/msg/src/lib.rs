@@ -29,6 +29,7 @@ pub mod decision;
 pub mod frame;
 pub mod header;
 pub mod operator;
+pub mod orphan;
 pub mod ports;
 pub mod service;
 pub mod status;

@@ -7,6 +7,9 @@
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
+use iceoryx2::service::builder::publish_subscribe::{
+    PublishSubscribeCreateError, PublishSubscribeOpenError, PublishSubscribeOpenOrCreateError,
+};
 use std::fmt::Debug;
 use thiserror::Error;
 
@@ -44,6 +47,40 @@ fn err(step: &'static str, service: &str, e: impl Debug) -> PortOpenError {
     }
 }
 
+type Factory<T> =
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<ipc::Service, T, ()>;
+
+/// Opens or creates service `name` with `open`; when it hangs in creation because a killed
+/// process left it half-created, removes that orphan ([`crate::orphan`]) and tries once more.
+fn open_or_create<T: Debug + ZeroCopySend + 'static>(
+    name: &str,
+    open: impl Fn() -> Result<Factory<T>, PublishSubscribeOpenOrCreateError>,
+) -> Result<Factory<T>, PortOpenError> {
+    match open() {
+        Err(e) if hangs_in_creation(&e) => {
+            let removed = crate::orphan::remove_orphaned_creation(name)
+                .map_err(|io| err("remove orphaned service", name, io))?;
+            if removed.is_empty() {
+                return Err(err("open or create service", name, e));
+            }
+            tracing::warn!(service = name, files = ?removed, "removed a service a killed process left half-created");
+            open().map_err(|e| err("open or create service (after removing an orphan)", name, e))
+        }
+        other => other.map_err(|e| err("open or create service", name, e)),
+    }
+}
+
+fn hangs_in_creation(e: &PublishSubscribeOpenOrCreateError) -> bool {
+    matches!(
+        e,
+        PublishSubscribeOpenOrCreateError::PublishSubscribeOpenError(
+            PublishSubscribeOpenError::HangsInCreation
+        ) | PublishSubscribeOpenOrCreateError::PublishSubscribeCreateError(
+            PublishSubscribeCreateError::HangsInCreation
+        )
+    )
+}
+
 /// A node for this process.
 pub fn node() -> Result<IpcNode, PortOpenError> {
     NodeBuilder::new()
@@ -59,14 +96,15 @@ fn service<T: Debug + ZeroCopySend + 'static>(
     PortOpenError,
 > {
     let service_name = ServiceName::new(name).map_err(|e| err("service name", name, e))?;
-    node.service_builder(&service_name)
-        .publish_subscribe::<T>()
-        .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
-        .enable_safe_overflow(true)
-        .max_publishers(MAX_PUBLISHERS)
-        .max_subscribers(MAX_SUBSCRIBERS)
-        .open_or_create()
-        .map_err(|e| err("open or create service", name, e))
+    open_or_create(name, || {
+        node.service_builder(&service_name)
+            .publish_subscribe::<T>()
+            .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+            .enable_safe_overflow(true)
+            .max_publishers(MAX_PUBLISHERS)
+            .max_subscribers(MAX_SUBSCRIBERS)
+            .open_or_create()
+    })
 }
 
 /// A publisher on service `name`.
@@ -107,15 +145,16 @@ fn image_service<T: Debug + ZeroCopySend + 'static>(
     PortOpenError,
 > {
     let service_name = ServiceName::new(name).map_err(|e| err("service name", name, e))?;
-    node.service_builder(&service_name)
-        .publish_subscribe::<T>()
-        .subscriber_max_buffer_size(FRAME_BUFFER)
-        .history_size(0)
-        .enable_safe_overflow(true)
-        .max_publishers(FRAME_PUBLISHERS)
-        .max_subscribers(FRAME_SUBSCRIBERS)
-        .open_or_create()
-        .map_err(|e| err("open or create service", name, e))
+    open_or_create(name, || {
+        node.service_builder(&service_name)
+            .publish_subscribe::<T>()
+            .subscriber_max_buffer_size(FRAME_BUFFER)
+            .history_size(0)
+            .enable_safe_overflow(true)
+            .max_publishers(FRAME_PUBLISHERS)
+            .max_subscribers(FRAME_SUBSCRIBERS)
+            .open_or_create()
+    })
 }
 
 fn frame_service(

@@ -13,11 +13,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// The simulator the documented commands talk to (the README says 127.0.0.2).
-const HOST: &str = "127.0.0.181";
-/// scripts/demo's own simulator.
-const DEMO_HOST: &str = "127.0.0.182";
+/// The README's example simulator address, replaced by [`host`]'s.
 const README_HOST: &str = "127.0.0.2";
+
+/// This run's own loopback address ending in `last` (the simulator the documented commands
+/// talk to: 181; scripts/demo's own: 182), picked from the process id so that a simulator
+/// left behind by an earlier, killed run cannot hold this run's ports.
+fn host(last: u8) -> String {
+    let id = std::process::id();
+    format!("127.{}.{}.{last}", 100 + id % 150, (id / 150) % 250)
+}
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -52,7 +57,7 @@ fn documented() -> Vec<String> {
 /// A documented line as it runs here: `[x]` -> `x`, the example address -> ours.
 fn words(line: &str) -> Vec<String> {
     line.replace(['[', ']'], "")
-        .replace(README_HOST, HOST)
+        .replace(README_HOST, &host(181))
         .split_whitespace()
         .map(str::to_owned)
         .collect()
@@ -103,19 +108,25 @@ impl Drop for KillOnDrop {
     }
 }
 
-/// Runs until it prints `lava-sim ready`; killed when the guard drops.
+/// Runs until it prints `lava-sim ready`; killed when the guard drops. Its stderr goes to
+/// `sim.stderr` in the scratch folder and is shown if it never gets ready.
 fn serve(dir: &Path, line: &str) -> KillOnDrop {
+    let log = dir.join("sim.stderr");
     let mut child = command(dir, &words(line))
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
+        .stderr(std::fs::File::create(&log).unwrap())
         .spawn()
         .unwrap();
     let mut first = String::new();
     BufReader::new(child.stdout.take().unwrap())
         .read_line(&mut first)
         .unwrap();
-    let child = KillOnDrop(child);
-    assert!(first.contains("lava-sim ready"), "{line}: {first:?}");
+    let mut child = KillOnDrop(child);
+    if !first.contains("lava-sim ready") {
+        let status = child.0.wait();
+        let stderr = std::fs::read_to_string(&log).unwrap_or_default();
+        panic!("{line}: printed {first:?}, exited {status:?}, stderr:\n{stderr}");
+    }
     child
 }
 
@@ -154,7 +165,7 @@ fn every_readme_command_runs_as_documented() {
             "scripts/test" => continue, // it runs this test
             "scripts/demo" => {
                 let out = command(&dir, &w)
-                    .env("LAVA_DEMO_HOST", DEMO_HOST)
+                    .env("LAVA_DEMO_HOST", host(182))
                     .env("LAVA_DEMO_TIMEOUT", "300")
                     .output()
                     .unwrap();
