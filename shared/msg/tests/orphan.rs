@@ -37,7 +37,10 @@ fn orphan(name: &str, age: Duration) -> PathBuf {
         let _publisher = ports::publisher::<TickTelemetry>(&node, name).unwrap();
         details_of(name).expect("a created service has a details file")
     };
-    assert!(details_of(name).is_none(), "dropping the service removes it");
+    assert!(
+        details_of(name).is_none(),
+        "dropping the service removes it"
+    );
     std::fs::write(&path, bytes).unwrap();
     std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o600)).unwrap();
     let file = std::fs::File::options().write(true).open(&path).unwrap();
@@ -57,7 +60,11 @@ fn an_old_half_created_service_is_removed_and_the_open_succeeds() {
     let publisher = ports::publisher::<TickTelemetry>(&node, &name);
     assert!(publisher.is_ok(), "{:?}", publisher.err());
     let mode = std::fs::metadata(&path).unwrap().permissions().mode();
-    assert_eq!(mode & 0o200, 0, "the recreated service is finished (read-only details)");
+    assert_eq!(
+        mode & 0o200,
+        0,
+        "the recreated service is finished (read-only details)"
+    );
 }
 
 #[test]
