@@ -40,3 +40,39 @@ fn the_physics_thread_steps_beside_the_server_and_poses_the_spoon_from_its_arm()
     drop(w);
     server.shutdown();
 }
+
+#[test]
+fn a_physics_thread_held_up_steps_every_robot_tick_it_missed_when_it_wakes() {
+    let cfg = SimConfig {
+        bind: Ipv4Addr::new(127, 0, 0, 172),
+        ..SimConfig::default()
+    };
+    let server = Server::start(cfg).unwrap();
+    let mut wcfg = WorldConfig::default();
+    wcfg.food.kind = FoodKind::Tofu;
+    wcfg.food.chunks = 2;
+    let mut rt =
+        RealtimeScene::spawn(server.robot.clone(), BowlWorld::new(&wcfg).unwrap()).unwrap();
+    let tick = || server.robot.lock().unwrap().robot.tick();
+    // Hold the world (as a slow render or a stalled host would) for about 150 robot ticks.
+    let (steps_before, ticks_before) = {
+        let w = rt.world.lock().unwrap();
+        let before = (w.steps(), tick());
+        std::thread::sleep(Duration::from_millis(300));
+        before
+    };
+    std::thread::sleep(Duration::from_millis(200));
+    let (steps_after, ticks_after) = {
+        let w = rt.world.lock().unwrap();
+        (w.steps(), tick())
+    };
+    rt.stop();
+    let (stepped, ticked) = (steps_after - steps_before, ticks_after - ticks_before);
+    assert!(ticked >= 100, "the robot ticked {ticked} times");
+    assert!(
+        stepped + 3 >= ticked && stepped <= ticked,
+        "the world stepped {stepped} times while the robot ticked {ticked} times"
+    );
+    assert_eq!(rt.stats.dropped.load(Ordering::Relaxed), 0);
+    server.shutdown();
+}

@@ -2,8 +2,9 @@
 //!
 //! Owns [`SceneDriver`] (virtual clock: one robot tick, then the physics steps that bring the
 //! world up to the robot's time, spoon posed from the arm's joints before each) and
-//! [`RealtimeScene`] (a physics thread beside the RTDE server). Invariants: the world's time
-//! never runs ahead of the robot's; in real time the physics thread holds the server's lock
+//! [`RealtimeScene`] (a physics thread beside the RTDE server, stepping the world once per
+//! robot tick, the ticks it woke too late for caught up on waking). Invariants: the world's
+//! time never runs ahead of the robot's; in real time the physics thread holds the server's lock
 //! only to copy the joints (a few hundred nanoseconds), never while stepping, so the 500 Hz
 //! RTDE stream is not slowed by physics.
 
@@ -49,9 +50,10 @@ impl SceneDriver {
 pub struct RealtimeStats {
     /// Physics steps taken.
     pub steps: AtomicU64,
-    /// Periods in which the thread could not keep up and dropped steps.
+    /// Wake-ups that found the world more than [`MAX_CATCH_UP`] steps behind the robot and
+    /// skipped it ahead.
     pub dropped: AtomicU64,
-    /// Longest physics step, ns.
+    /// Longest wake-up's stepping (one step, or a catch-up of several), ns.
     pub max_step_ns: AtomicU64,
 }
 
@@ -115,6 +117,27 @@ impl Drop for RealtimeScene {
     }
 }
 
+/// The most physics steps one wake-up takes to catch the world up with the robot; further
+/// behind than this (the host stalled for longer), the world skips ahead and counts a drop.
+const MAX_CATCH_UP: u64 = 250;
+
+/// The robot's tick and joints, copied under the server's lock.
+fn robot_sample(server: &Mutex<SharedRobot>) -> Option<(u64, [f64; 6])> {
+    let s = server.lock().ok()?;
+    Some((s.robot.tick(), s.robot.arm().q()))
+}
+
+/// The joints a fraction `a` (0..=1) of the way from `from` to `to`.
+fn lerp(from: &[f64; 6], to: &[f64; 6], a: f64) -> [f64; 6] {
+    std::array::from_fn(|i| from[i] + (to[i] - from[i]) * a)
+}
+
+/// Steps the world once per robot tick (world dt = robot period), so that the physics sees
+/// the spoon move as it does on the virtual clock even when this thread wakes late: the
+/// ticks it missed are stepped on waking, the spoon posed from the joints interpolated
+/// between the two samples around each. Without this, a loaded host (seen: 2 cores running
+/// the three processes) made the spoon jump several periods at a time into the food and
+/// broke chunks the same scoop lifts whole on the virtual clock.
 fn run(
     server: Arc<Mutex<SharedRobot>>,
     world: Arc<Mutex<BowlWorld>>,
@@ -122,32 +145,52 @@ fn run(
     stop: Arc<AtomicBool>,
     dt: Duration,
 ) {
+    let Some((mut tick_before, mut q_before)) = robot_sample(&server) else {
+        return;
+    };
+    // World step n happens at robot tick n + offset.
+    let mut offset = match world.lock() {
+        Ok(w) => tick_before.saturating_sub(w.steps()),
+        Err(_) => return,
+    };
     let mut next = Instant::now() + dt;
     while !stop.load(Ordering::Relaxed) {
         let now = Instant::now();
         if next > now {
             std::thread::sleep(next - now);
         }
-        // Copy the joints under the server's lock, then release it before stepping.
-        let q = match server.lock() {
-            Ok(s) => s.robot.arm().q(),
-            Err(_) => return,
+        let Some((tick, q)) = robot_sample(&server) else {
+            return;
         };
         let started = Instant::now();
-        match world.lock() {
-            Ok(mut w) => {
-                w.set_joints(&q);
-                w.step();
-            }
-            Err(_) => return,
+        let Ok(mut w) = world.lock() else {
+            return;
+        };
+        let mut taken = 0;
+        while w.steps() + offset < tick && taken < MAX_CATCH_UP {
+            let at = w.steps() + offset + 1;
+            let span = tick.saturating_sub(tick_before);
+            let a = if span == 0 {
+                1.0
+            } else {
+                (at.saturating_sub(tick_before) as f64 / span as f64).min(1.0)
+            };
+            w.set_joints(&lerp(&q_before, &q, a));
+            w.step();
+            taken += 1;
         }
+        if w.steps() + offset < tick {
+            stats.dropped.fetch_add(1, Ordering::Relaxed);
+            offset = tick - w.steps();
+        }
+        drop(w);
         let took = started.elapsed().as_nanos() as u64;
-        stats.steps.fetch_add(1, Ordering::Relaxed);
+        stats.steps.fetch_add(taken, Ordering::Relaxed);
         stats.max_step_ns.fetch_max(took, Ordering::Relaxed);
+        (tick_before, q_before) = (tick, q);
         next += dt;
         let now = Instant::now();
         if next + dt < now {
-            stats.dropped.fetch_add(1, Ordering::Relaxed);
             next = now + dt;
         }
     }
