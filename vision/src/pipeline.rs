@@ -14,7 +14,8 @@ use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision}
 use crate::policy::{
     build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, jelly_turn, Action,
     BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, LavaLow, LavaLowParams, Observation,
-    ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams, JELLY_SCOOP,
+    ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams, StuckChunks,
+    JELLY_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -163,6 +164,8 @@ pub struct Pipeline {
     last_was_jelly: bool,
     /// How much deeper than h LAVA's direct scoops go this bowl.
     dig: DeepDig,
+    /// Where chunks stayed through LAVA's scoops this bowl.
+    stuck: StuckChunks,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -199,6 +202,7 @@ impl Pipeline {
             jelly_strokes: 0,
             last_was_jelly: false,
             dig: DeepDig::new(params.dig),
+            stuck: StuckChunks::new(),
         }
     }
 
@@ -288,6 +292,7 @@ impl Pipeline {
         self.jelly_strokes = 0;
         self.last_was_jelly = false;
         self.dig.new_bowl();
+        self.stuck.new_bowl();
         self.lava_low.new_bowl();
     }
 
@@ -401,8 +406,21 @@ impl Pipeline {
                         )
                     }
                 },
-                None => (decide_wide(scene, &self.geometry, &self.policy), PICK_NONE),
+                None => {
+                    let others = self.stuck.without_stuck(scene);
+                    let d = decide_wide(
+                        others.as_ref().unwrap_or(scene),
+                        &self.geometry,
+                        &self.policy,
+                    );
+                    (d, PICK_NONE)
+                }
             };
+            let chunk = decision
+                .target
+                .filter(|f| f.class == ObservedClass::Chunk)
+                .map(|f| f.centroid);
+            self.stuck.decided(chunk);
             pick = picked;
             times.policy_ms += ms(t);
             self.last_was_jelly = decision.why == JELLY_SCOOP;

@@ -66,6 +66,10 @@
 //! the joint-jump limit) is not asked for again as it was: the pipeline
 //! (`Pipeline::note_refused`) turns the next wall-guided scoop's or align's heading by +0.3,
 //! -0.3, +0.6, -0.6, ... rad until a plan is carried out (the paper does not say what to do).
+//!
+//! A chunk LAVA has decided on four times in a row at one place (within 8 mm: the scoops did
+//! not move it) is set aside for the bowl and the policy decides on the others
+//! ([`stuck::StuckChunks`]; never down to no chunk; the paper does not say this either).
 
 pub mod baselines;
 pub mod circle;
@@ -73,6 +77,7 @@ pub mod decide;
 pub mod dig;
 pub mod geometry;
 pub mod scene;
+pub mod stuck;
 
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
@@ -85,3 +90,4 @@ pub use scene::{
     build_scene, build_scene_in, scene_from_positions, BowlEstimate, BowlGeometry, Food,
     KnownChunk, Observation, ObservedClass, Scene, SceneError, SceneParams,
 };
+pub use stuck::StuckChunks;
