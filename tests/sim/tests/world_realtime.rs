@@ -8,18 +8,23 @@ use std::net::Ipv4Addr;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
-#[test]
-fn the_physics_thread_steps_beside_the_server_and_poses_the_spoon_from_its_arm() {
+/// A server on 127.0.0.`last` and a two-chunk tofu world stepping in real time beside it.
+fn start(last: u8) -> (Server, RealtimeScene) {
     let cfg = SimConfig {
-        bind: Ipv4Addr::new(127, 0, 0, 171),
+        bind: Ipv4Addr::new(127, 0, 0, last),
         ..SimConfig::default()
     };
     let server = Server::start(cfg).unwrap();
     let mut wcfg = WorldConfig::default();
     wcfg.food.kind = FoodKind::Tofu;
     wcfg.food.chunks = 2;
-    let mut rt =
-        RealtimeScene::spawn(server.robot.clone(), BowlWorld::new(&wcfg).unwrap()).unwrap();
+    let rt = RealtimeScene::spawn(server.robot.clone(), BowlWorld::new(&wcfg).unwrap()).unwrap();
+    (server, rt)
+}
+
+#[test]
+fn the_physics_thread_steps_beside_the_server_and_poses_the_spoon_from_its_arm() {
+    let (server, mut rt) = start(171);
     // Wait (without a deadline on speed) until the thread has stepped a little.
     for _ in 0..500 {
         if rt.stats.steps.load(Ordering::Relaxed) >= 20 {
@@ -43,16 +48,7 @@ fn the_physics_thread_steps_beside_the_server_and_poses_the_spoon_from_its_arm()
 
 #[test]
 fn a_physics_thread_held_up_steps_every_robot_tick_it_missed_when_it_wakes() {
-    let cfg = SimConfig {
-        bind: Ipv4Addr::new(127, 0, 0, 172),
-        ..SimConfig::default()
-    };
-    let server = Server::start(cfg).unwrap();
-    let mut wcfg = WorldConfig::default();
-    wcfg.food.kind = FoodKind::Tofu;
-    wcfg.food.chunks = 2;
-    let mut rt =
-        RealtimeScene::spawn(server.robot.clone(), BowlWorld::new(&wcfg).unwrap()).unwrap();
+    let (server, mut rt) = start(172);
     let tick = || server.robot.lock().unwrap().robot.tick();
     // Hold the world (as a slow render or a stalled host would) for about 150 robot ticks.
     let (steps_before, ticks_before) = {
