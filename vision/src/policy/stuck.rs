@@ -12,7 +12,7 @@
 //! is never filtered to no chunk at all (then the whole scene is used, so the bowl is never
 //! called done because of this memory); a new bowl forgets everything.
 
-use super::scene::{ObservedClass, Scene};
+use super::scene::{Food, ObservedClass, Scene};
 use glam::Vec2;
 
 /// Decisions in a row on one place before it is set aside.
@@ -54,8 +54,7 @@ impl StuckChunks {
                 .iter()
                 .any(|p| (c - *p).length() <= STUCK_RADIUS)
         };
-        let left_out =
-            |f: &&super::scene::Food| f.class == ObservedClass::Chunk && stuck(f.centroid);
+        let left_out = |f: &&Food| f.class == ObservedClass::Chunk && stuck(f.centroid);
         let n_out = scene.food.iter().filter(left_out).count();
         let n_chunks = scene
             .food
@@ -100,7 +99,7 @@ impl StuckChunks {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::scene::{BowlEstimate, Food};
+    use crate::policy::scene::BowlEstimate;
 
     fn chunk(index: usize, x: f32, y: f32) -> Food {
         let centroid = Vec2::new(x, y);

@@ -117,8 +117,9 @@ impl Drop for RealtimeScene {
     }
 }
 
-/// The most physics steps one wake-up takes to catch the world up with the robot; further
-/// behind than this (the host stalled for longer), the world skips ahead and counts a drop.
+/// The most physics steps one wake-up takes to catch the world up with the robot (the world's
+/// lock is held throughout, so a render waits for the catch-up); further behind than this
+/// (the host stalled for longer), the world skips ahead and counts a drop.
 const MAX_CATCH_UP: u64 = 250;
 
 /// The robot's tick and joints, copied under the server's lock.
@@ -167,9 +168,9 @@ fn run(
             return;
         };
         let mut taken = 0;
+        let span = tick.saturating_sub(tick_before);
         while w.steps() + offset < tick && taken < MAX_CATCH_UP {
             let at = w.steps() + offset + 1;
-            let span = tick.saturating_sub(tick_before);
             let a = if span == 0 {
                 1.0
             } else {
