@@ -12,10 +12,10 @@
 
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
-    build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, jelly_turn, Action,
-    BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, LavaLow, LavaLowParams, Observation,
-    ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams, StuckChunks,
-    JELLY_SCOOP,
+    build_scene, build_scene_in, decide_deep, decide_deep_tail, decide_fts, decide_wide,
+    jelly_turn, vary_stuck, Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig,
+    LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind, PolicyParams, Scene,
+    SceneError, SceneParams, StuckChunks, JELLY_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -386,6 +386,21 @@ impl Pipeline {
             })?;
             let scooped = matches!(decision.action, Action::DirectScoop { .. });
             self.dig.decided(scooped.then_some(depth.h_m));
+            let at_floor = matches!(decision.action, Action::DirectScoop { depth }
+                if depth <= self.policy.min_scoop_depth + 1e-4);
+            let decision = if at_floor {
+                if scene.is_none() {
+                    let (d, s) = self.look_at_bowl(&image, &view, &mut times)?;
+                    detections = d;
+                    scene = Some(s);
+                }
+                scene
+                    .as_ref()
+                    .and_then(|s| decide_deep_tail(s, &self.geometry, &self.policy))
+                    .unwrap_or(decision)
+            } else {
+                decision
+            };
             times.policy_ms += ms(t);
             (decision, Some(depth))
         } else {
@@ -413,6 +428,15 @@ impl Pipeline {
                         &self.geometry,
                         &self.policy,
                     );
+                    // Every chunk is stuck: try it with another primitive.
+                    let stuck_target = d.target.is_some_and(|t| {
+                        t.class == ObservedClass::Chunk && self.stuck.is_set_aside(t.centroid)
+                    });
+                    let d = if others.is_none() && stuck_target {
+                        vary_stuck(d, self.stuck.run(), &self.geometry, &self.policy)
+                    } else {
+                        d
+                    };
                     (d, PICK_NONE)
                 }
             };

@@ -16,8 +16,9 @@ use lava_vision::camera_pose::camera_pose;
 use lava_vision::mask::Mask;
 use lava_vision::policy::decide::{gamma_of, wrap};
 use lava_vision::policy::{
-    build_scene, decide_deep, decide_wide, region_of, Action, BowlGeometry, CameraView,
-    Observation, ObservedClass, PolicyParams, Region, SceneParams,
+    build_scene, decide_deep, decide_deep_tail, decide_wide, region_of, vary_stuck, Action,
+    BowlGeometry, CameraView, Decision, Observation, ObservedClass, PolicyParams, Region, Scene,
+    SceneParams, DEEP_TAIL, HIDDEN_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
 };
 use proptest::prelude::*;
 use std::f32::consts::PI;
@@ -340,15 +341,13 @@ proptest! {
     }
 }
 
-#[test]
-fn food_that_no_network_found_still_hides_the_floor_and_is_scooped() {
-    let r = rig();
-    let centre = nominal(&r);
-    // The bowl mask has a hole where unseen food covers the floor on the scoop side.
+/// The scene of a bowl whose mask has a hole of `radius` at `at` (bowl frame), where food no
+/// network found covers the floor.
+fn scene_with_hidden(r: &Rig, centre: Vec2, at: Vec2, radius: f32) -> Scene {
     let outer = r.geometry.rim_radius + r.geometry.wall;
     let rim_z = r.geometry.plane_z + r.geometry.depth;
     let floor_z = r.geometry.plane_z;
-    let hidden_at = base_of(&r, centre, Vec2::new(0.0, 0.02));
+    let hidden_at = base_of(r, centre, at);
     let bowl = {
         let (w, h) = (320, 320);
         let bits = (0..w * h)
@@ -361,7 +360,7 @@ fn food_that_no_network_found_still_hides_the_floor_and_is_scooped() {
                 let on_food = r
                     .view
                     .pixel_to_plane(px, floor_z)
-                    .is_some_and(|p| p.distance(hidden_at) <= 0.025);
+                    .is_some_and(|p| p.distance(hidden_at) <= radius);
                 on_rim && !on_food
             })
             .collect();
@@ -372,17 +371,34 @@ fn food_that_no_network_found_still_hides_the_floor_and_is_scooped() {
         score: 0.99,
         mask: &bowl,
     }];
-    let s = build_scene(&obs, &r.view, &r.geometry, &r.scene).unwrap();
+    build_scene(&obs, &r.view, &r.geometry, &r.scene).unwrap()
+}
+
+/// A wall-guided scoop's heading from the centre (gamma + pi) and its delta.
+fn stroke(action: Action) -> (Vec2, f32) {
+    match action {
+        Action::WallGuidedScoop { delta, gamma } => (Vec2::from_angle(gamma + PI), delta),
+        other => panic!("not a wall-guided scoop: {other:?}"),
+    }
+}
+
+#[test]
+fn food_that_no_network_found_still_hides_the_floor_and_is_scooped_through() {
+    let r = rig();
+    let centre = nominal(&r);
+    let at = Vec2::new(0.0, 0.02);
+    let s = scene_with_hidden(&r, centre, at, 0.025);
     assert!(s.food.is_empty());
     let visible = s.floor_visible.unwrap();
     assert!(visible < 0.85, "floor visible {visible}");
-    let d = decide_wide(&s, &r.geometry, &r.params);
-    assert!(matches!(d.action, Action::WallGuidedScoop { .. }), "{d:?}");
     let hidden = s.hidden.unwrap();
-    assert!(
-        hidden.centroid.distance(Vec2::new(0.0, 0.02)) < 0.006,
-        "{hidden:?}"
-    );
+    assert!(hidden.centroid.distance(at) < 0.006, "{hidden:?}");
+    // The stroke runs from the centre through the hidden food to the wall beyond it.
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.why, HIDDEN_SCOOP);
+    let (heading, delta) = stroke(d.action);
+    assert!(heading.dot(at.normalize()) > 0.98, "{d:?}");
+    assert!((delta - at.length()).abs() < 0.006, "{d:?}");
     // The same bowl with its floor showing is clear.
     let empty = scene_with(&r, centre, &[]);
     assert!(
@@ -393,6 +409,118 @@ fn food_that_no_network_found_still_hides_the_floor_and_is_scooped() {
     assert_eq!(
         decide_wide(&empty, &r.geometry, &r.params).action,
         Action::BowlDone
+    );
+}
+
+#[test]
+fn a_small_patch_of_food_no_network_found_is_scooped_not_called_done() {
+    // 14 mm of radius: about 7 % of the floor, the last few grains of a cereal bowl (5 % of
+    // the food left is the world's "cleared"); a bowl with it is not clear.
+    let r = rig();
+    let at = Vec2::new(0.025, -0.01);
+    let s = scene_with_hidden(&r, nominal(&r), at, 0.014);
+    let visible = s.floor_visible.unwrap();
+    assert!(
+        visible < r.params.clear_floor_visible,
+        "floor visible {visible}"
+    );
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.why, HIDDEN_SCOOP, "{d:?}");
+    let (heading, _) = stroke(d.action);
+    assert!(heading.dot(at.normalize()) > 0.95, "{d:?}");
+}
+
+#[test]
+fn deep_food_at_the_floor_is_pushed_through_what_hides_the_floor_to_the_wall() {
+    let r = rig();
+    let centre = nominal(&r);
+    let at = Vec2::new(-0.02, 0.02);
+    let s = scene_with_hidden(&r, centre, at, 0.02);
+    let d = decide_deep_tail(&s, &r.geometry, &r.params).unwrap();
+    assert_eq!(d.why, DEEP_TAIL);
+    let (heading, delta) = stroke(d.action);
+    assert!(heading.dot(at.normalize()) > 0.98, "{d:?}");
+    assert!((delta - at.length()).abs() < 0.006, "{d:?}");
+    // Food at the centre goes to the scoop wall.
+    let s = scene_with_hidden(&r, centre, Vec2::ZERO, 0.02);
+    let (heading, _) = stroke(decide_deep_tail(&s, &r.geometry, &r.params).unwrap().action);
+    let scoop = Vec2::from_angle(r.params.scoop_heading);
+    assert!(heading.dot(scoop) > 0.99, "{heading:?}");
+    // Nothing hides the floor: nothing to scoop this way.
+    let empty = scene_with(&r, centre, &[]);
+    assert!(decide_deep_tail(&empty, &r.geometry, &r.params).is_none());
+}
+
+#[test]
+fn a_stuck_chunk_in_the_centre_is_scooped_along_a_turned_heading_each_time() {
+    let r = rig();
+    let s = scene_with(&r, nominal(&r), &[Vec2::new(0.01, 0.005)]);
+    let asked = decide_wide(&s, &r.geometry, &r.params);
+    let (plain, _) = stroke(asked.action);
+    let headings: Vec<Vec2> = (0..3)
+        .map(|turn| {
+            let d = vary_stuck(asked, turn, &r.geometry, &r.params);
+            assert_eq!(d.why, STUCK_TURNED);
+            assert_eq!(d.target, asked.target, "the same chunk");
+            stroke(d.action).0
+        })
+        .collect();
+    // 45 degrees off the stroke asked for, one way then the other, then 90.
+    let off = |h: Vec2| plain.angle_to(h);
+    assert!((off(headings[0]) - PI / 4.0).abs() < 1e-3, "{headings:?}");
+    assert!((off(headings[1]) + PI / 4.0).abs() < 1e-3, "{headings:?}");
+    assert!((off(headings[2]) - PI / 2.0).abs() < 1e-3, "{headings:?}");
+    // No target: as it was.
+    let done = Decision {
+        target: None,
+        ..asked
+    };
+    assert_eq!(vary_stuck(done, 0, &r.geometry, &r.params), done);
+}
+
+#[test]
+fn a_stuck_chunk_off_the_centre_is_aligned_and_scooped_in_turn_and_stays_under_the_dish() {
+    let r = rig();
+    let centre = nominal(&r);
+    // R1, with room to land behind it: aligned on even tries, scooped to one side on odd ones.
+    let at = Vec2::new(0.025, 0.0);
+    let asked = decide_wide(&scene_with(&r, centre, &[at]), &r.geometry, &r.params);
+    assert!(
+        matches!(asked.action, Action::WallGuidedScoop { .. }),
+        "{asked:?}"
+    );
+    let first = vary_stuck(asked, 0, &r.geometry, &r.params);
+    assert_eq!(first.why, STUCK_ALIGNED, "{first:?}");
+    let second = vary_stuck(asked, 1, &r.geometry, &r.params);
+    assert_eq!(second.why, STUCK_TURNED, "{second:?}");
+    // Every turned stroke's line passes the chunk within half a stroke width.
+    let t = asked.target.unwrap();
+    let sides: Vec<f32> = (1..8)
+        .filter_map(|turn| {
+            let d = vary_stuck(asked, turn, &r.geometry, &r.params);
+            let (heading, delta) = match d.action {
+                Action::WallGuidedScoop { .. } => stroke(d.action),
+                _ => return None,
+            };
+            let miss = heading.perp_dot(t.centroid);
+            assert!(miss.abs() <= 0.5 * r.params.stroke_width + 1e-4, "{d:?}");
+            assert!((0.0..=r.geometry.floor_radius).contains(&delta), "{d:?}");
+            Some(miss)
+        })
+        .collect();
+    assert!(sides.iter().any(|m| *m > 0.005) && sides.iter().any(|m| *m < -0.005));
+    // R3, aligned when it stuck: scooped along its own heading, turned to a side.
+    let at = Vec2::new(-0.025, 0.0);
+    let asked = decide_wide(&scene_with(&r, centre, &[at]), &r.geometry, &r.params);
+    assert!(matches!(asked.action, Action::Align { .. }), "{asked:?}");
+    let d = vary_stuck(asked, 0, &r.geometry, &r.params);
+    assert_eq!(d.why, STUCK_TURNED, "{d:?}");
+    let (heading, _) = stroke(d.action);
+    let t = asked.target.unwrap().centroid;
+    assert!(heading.dot(t) > 0.0, "toward the chunk's side: {d:?}");
+    assert!(
+        heading.perp_dot(t).abs() <= 0.5 * r.params.stroke_width + 1e-4,
+        "{d:?}"
     );
 }
 

@@ -192,7 +192,7 @@ impl Default for PolicyRaw {
             min_scoop_depth: 0.012,
             min_bowl_area_px: 5000.0,
             bowl_refresh_deep: 3,
-            clear_floor_visible: 0.85,
+            clear_floor_visible: 0.95,
             dig_window: 3,
             dig_min_drop: 0.002,
             dig_step: 0.005,

@@ -203,6 +203,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                             action = ?o.decision.action,
                             why = o.decision.why,
                             level = rig.world.food_level(),
+                            floor_visible = ?o.scene.as_ref().and_then(|s| s.floor_visible),
                             "decision"
                         );
                         delivery = Some((now + latency_ns, cmd, out));

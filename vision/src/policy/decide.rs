@@ -2,8 +2,8 @@
 //! align of one target) and the deep primitive (DepthNet's h -> direct scoop), and when the
 //! bowl is clear. The choices and the paper's words behind them are in [`crate::policy`].
 //!
-//! Owns [`Region`], [`Action`], [`Decision`], [`PolicyParams`], [`region_of`], [`decide_wide`]
-//! and [`decide_deep`]. Invariants: pure functions of their inputs; every parameter of an
+//! Owns [`Region`], [`Action`], [`Decision`], [`PolicyParams`], [`region_of`], [`decide_wide`],
+//! [`decide_deep`], [`decide_deep_tail`] and [`vary_stuck`]. Invariants: pure functions of their inputs; every parameter of an
 //! action is finite and inside the planner's domain (delta on the floor, a positive push that
 //! ends near the centre, a depth in the bowl); angles are in `(-pi, pi]`.
 
@@ -330,8 +330,12 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
     let floor_hidden = scene
         .floor_visible
         .is_some_and(|v| v < params.clear_floor_visible);
-    let jelly = found_jelly.or(scene.hidden.as_ref().filter(|_| floor_hidden));
-    if let Some(j) = jelly {
+    if found_jelly.is_none() {
+        if let Some(h) = scene.hidden.as_ref().filter(|_| floor_hidden) {
+            return scoop_through(h, HIDDEN_SCOOP, geometry, params);
+        }
+    }
+    if let Some(j) = found_jelly {
         let in_sector = wrap(j.outermost.to_angle() - params.scoop_heading).abs()
             <= params.r1_half_angle
             || j.delta <= params.centre_radius;
@@ -405,4 +409,113 @@ pub fn decide_deep(
         why,
         turn_bowl: None,
     })
+}
+
+/// Why a deep bowl's last layer is scooped against the wall.
+pub const DEEP_TAIL: &str = "deep food at the floor: pushed to the wall and scooped there";
+
+/// The last layer of deep food, when the direct scoop is at its shallowest: a wall-guided
+/// scoop through what hides the floor (the region no network explains, else the largest found
+/// food), pushed to the wall on the far side of it from the centre. `None` when nothing hides
+/// the floor.
+pub fn decide_deep_tail(
+    scene: &Scene,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> Option<Decision> {
+    let target = scene.hidden.as_ref().or_else(|| {
+        scene
+            .food
+            .iter()
+            .max_by(|a, b| a.area_px.total_cmp(&b.area_px))
+    })?;
+    Some(scoop_through(target, DEEP_TAIL, geometry, params))
+}
+
+/// Why food no network found is scooped.
+pub const HIDDEN_SCOOP: &str = "food no network found: pushed to the wall beyond it and scooped";
+
+/// A wall-guided scoop through `target` (a region of food, not a chunk) toward the wall beyond
+/// it from the centre; at the centre, toward the scoop wall.
+fn scoop_through(
+    target: &Food,
+    why: &'static str,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> Decision {
+    let scoop_dir = Vec2::from_angle(params.scoop_heading);
+    let heading = if target.delta < 0.005 {
+        scoop_dir
+    } else {
+        target.centroid.normalize_or(scoop_dir)
+    };
+    Decision {
+        action: wall_guided(target, heading, geometry),
+        target: Some(*target),
+        region: Some(region_of(target, params)),
+        why,
+        turn_bowl: None,
+    }
+}
+
+/// Why a stuck chunk was scooped along another heading.
+pub const STUCK_TURNED: &str = "stuck: scooped along a turned heading";
+/// Why a stuck chunk was aligned instead of scooped again.
+pub const STUCK_ALIGNED: &str = "stuck: aligned toward the centre instead of scooped again";
+
+/// Another stroke for a decision whose target chunk stayed where it was after
+/// [`super::stuck::STUCK_AFTER`] decisions on it, when no other chunk is left to decide on;
+/// `turn` counts the tries since (0 first). A wall-guided stroke runs along a line through the
+/// bowl centre, so:
+/// - a chunk in the centre (R2) is scooped along a heading turned by [`jelly_turn`]`(turn + 1)`
+///   from the stroke asked for (45 degrees either way, then 90, ...);
+/// - a chunk off the centre that was being scooped is aligned toward the centre on even tries
+///   where the spoon can land behind it; otherwise it is scooped along its own heading from
+///   the centre turned by as much as keeps it under the dish's edge (half the stroke width at
+///   its distance), one way then the other.
+///
+/// A decision on no target, or for no stroke, is returned as it is.
+pub fn vary_stuck(
+    decision: Decision,
+    turn: u32,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> Decision {
+    let Some(t) = decision.target else {
+        return decision;
+    };
+    let own = t
+        .centroid
+        .normalize_or(Vec2::from_angle(params.scoop_heading));
+    let asked = match decision.action {
+        Action::Align { .. } => own,
+        Action::WallGuidedScoop { gamma, .. } => Vec2::from_angle(gamma + PI),
+        _ => return decision,
+    };
+    let (action, why) = if t.delta <= params.centre_radius {
+        let turned = Vec2::from_angle(jelly_turn(turn.wrapping_add(1))).rotate(asked);
+        (wall_guided(&t, turned, geometry), STUCK_TURNED)
+    } else {
+        let scooped = matches!(decision.action, Action::WallGuidedScoop { .. });
+        match align(&t, geometry, params).filter(|_| scooped && turn.is_multiple_of(2)) {
+            Some(a) => (a, STUCK_ALIGNED),
+            None => {
+                let edge = (0.5 * params.stroke_width / t.delta.max(1e-3))
+                    .min(1.0)
+                    .asin();
+                let side = if (turn / 2).is_multiple_of(2) {
+                    edge
+                } else {
+                    -edge
+                };
+                let turned = Vec2::from_angle(side).rotate(own);
+                (wall_guided(&t, turned, geometry), STUCK_TURNED)
+            }
+        }
+    };
+    Decision {
+        action,
+        why,
+        ..decision
+    }
 }

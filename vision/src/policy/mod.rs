@@ -53,11 +53,18 @@
 //! `policy.min_scoop_depth`), sent deeper ([`dig`]: `policy.dig_step` per stall, up to
 //! `policy.dig_max`) once h has fallen less than `policy.dig_min_drop` over
 //! `policy.dig_window` direct scoops: the scoop's one path leaves a crater in the centre that
-//! DepthNet, reading the food around it, barely sees (the paper does not say).
+//! DepthNet, reading the food around it, barely sees (the paper does not say). Once the
+//! direct scoop is down to `policy.min_scoop_depth` (the last layer on the floor), the pipeline
+//! looks with TargetNet and scoops against the wall instead (`decide::decide_deep_tail`): a
+//! wall-guided stroke from the centre through what hides the floor to the wall beyond it. The
+//! direct scoop's one path through the centre ends 11 mm short of the wall and lifts about one
+//! 12 mm grain of a one-layer pile; pushed against the wall the grains are lifted as a chunk
+//! is (the paper does not say; measured in the README).
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
-//! missed still hides the floor, and is then scooped like jelly), or h below
+//! missed still hides the floor; once it covers one floor sample in 25 it is a region, and
+//! a wall-guided stroke runs from the centre through it to the wall beyond), or h below
 //! `policy.deep_clear_depth` (deep) with the floor showing as for wide food (the pipeline runs
 //! TargetNet on such a frame; a low level over a hidden floor is scooped at
 //! `policy.min_scoop_depth`: a last partial layer of yogurt reads a few millimetres deep).
@@ -70,6 +77,11 @@
 //! A chunk LAVA has decided on four times in a row at one place (within 8 mm: the scoops did
 //! not move it) is set aside for the bowl and the policy decides on the others
 //! ([`stuck::StuckChunks`]; never down to no chunk; the paper does not say this either).
+//! When every chunk left is set aside, the one decided on is tried another way each time
+//! (`decide::vary_stuck`): in the centre, scooped along a heading turned by 45, -45, 90, ...
+//! degrees; off the centre, aligned and scooped in turn, the scoop turned to one side of its
+//! heading and then the other by as much as keeps the chunk under the dish. Never the same
+//! stroke over and over.
 
 pub mod baselines;
 pub mod circle;
@@ -81,8 +93,9 @@ pub mod stuck;
 
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
-    decide_deep, decide_wide, jelly_turn, region_of, Action, Decision, PolicyParams, Region,
-    DEEP_DONE, DEEP_FLOOR_HIDDEN, JELLY_SCOOP,
+    decide_deep, decide_deep_tail, decide_wide, jelly_turn, region_of, vary_stuck, Action,
+    Decision, PolicyParams, Region, DEEP_DONE, DEEP_FLOOR_HIDDEN, DEEP_TAIL, HIDDEN_SCOOP,
+    JELLY_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
 };
 pub use dig::{DeepDig, DigParams};
 pub use geometry::CameraView;

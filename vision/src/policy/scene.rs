@@ -156,6 +156,9 @@ pub struct Scene {
 
 /// Floor samples: a grid of this pitch over the floor disc, m.
 const FLOOR_PITCH: f32 = 0.004;
+/// The floor hidden by food no network found counts as a region once it covers one floor
+/// sample in this many.
+const HIDDEN_MIN_ONE_IN: usize = 25;
 
 /// The bowl floor seen through the masks: which share of it shows as bowl, and the region
 /// that neither the bowl nor any found food explains.
@@ -199,7 +202,7 @@ fn floor_view(
         return (None, None);
     }
     let visible = seen as f32 / total as f32;
-    let region = (hidden.len() * 10 >= total).then(|| {
+    let region = (hidden.len() * HIDDEN_MIN_ONE_IN >= total).then(|| {
         let centroid = hidden.iter().fold(Vec2::ZERO, |s, p| s + *p) / hidden.len() as f32;
         let outermost = hidden
             .iter()

@@ -6,7 +6,9 @@
 //! 45 mm out, was scooped 120 times without moving while a chunk in R2 waited). After
 //! [`STUCK_AFTER`] decisions in a row on a chunk within [`STUCK_RADIUS`] of one place, that
 //! place is set aside for the bowl and the policy decides on the other chunks; a chunk that
-//! moves away from a set-aside place counts again. The paper does not say this.
+//! moves away from a set-aside place counts again; [`StuckChunks::run`] counts the tries on a
+//! place after it was set aside (the pipeline varies the stroke by it when no other chunk is
+//! left: `decide::vary_stuck`). The paper does not say this.
 //!
 //! Invariants: at most [`MAX_STUCK`] places per bowl (the oldest is forgotten first); a scene
 //! is never filtered to no chunk at all (then the whole scene is used, so the bowl is never
@@ -49,12 +51,7 @@ impl StuckChunks {
     /// `scene` without the chunks at a set-aside place; `None` when nothing is left out or
     /// when every chunk would be (the whole scene is then the one to use).
     pub fn without_stuck(&self, scene: &Scene) -> Option<Scene> {
-        let stuck = |c: Vec2| {
-            self.set_aside
-                .iter()
-                .any(|p| (c - *p).length() <= STUCK_RADIUS)
-        };
-        let left_out = |f: &&Food| f.class == ObservedClass::Chunk && stuck(f.centroid);
+        let left_out = |f: &&Food| f.class == ObservedClass::Chunk && self.is_set_aside(f.centroid);
         let n_out = scene.food.iter().filter(left_out).count();
         let n_chunks = scene
             .food
@@ -75,6 +72,18 @@ impl StuckChunks {
         })
     }
 
+    /// Decisions in a row on the current place (counted again from 0 once it is set aside).
+    pub fn run(&self) -> u32 {
+        self.run
+    }
+
+    /// Whether a chunk at `at` (bowl frame) lies at a set-aside place.
+    pub fn is_set_aside(&self, at: Vec2) -> bool {
+        self.set_aside
+            .iter()
+            .any(|p| (at - *p).length() <= STUCK_RADIUS)
+    }
+
     /// The policy decided on a chunk at `target` (bowl frame), or on no chunk (`None`).
     pub fn decided(&mut self, target: Option<Vec2>) {
         let Some(at) = target.filter(|t| t.is_finite()) else {
@@ -85,7 +94,7 @@ impl StuckChunks {
         let same = self.last.is_some_and(|l| (l - at).length() <= STUCK_RADIUS);
         self.run = if same { self.run + 1 } else { 1 };
         self.last = Some(at);
-        if self.run >= STUCK_AFTER {
+        if self.run >= STUCK_AFTER && !self.is_set_aside(at) {
             if self.set_aside.is_full() {
                 self.set_aside.remove(0);
             }
@@ -157,6 +166,18 @@ mod tests {
         assert!(s.set_aside().is_empty());
         s.decided(Some(Vec2::new(0.044, 0.0)));
         assert_eq!(s.set_aside().len(), 1);
+    }
+
+    #[test]
+    fn a_place_is_set_aside_once_and_the_tries_on_it_go_on_counting() {
+        let mut s = StuckChunks::new();
+        for _ in 0..2 * STUCK_AFTER {
+            s.decided(Some(Vec2::new(0.045, 0.0)));
+        }
+        assert_eq!(s.set_aside().len(), 1);
+        assert!(s.is_set_aside(Vec2::new(0.047, 0.001)));
+        assert!(!s.is_set_aside(Vec2::new(0.03, 0.0)));
+        assert_eq!(s.run(), STUCK_AFTER, "tries since it was set aside");
     }
 
     #[test]
