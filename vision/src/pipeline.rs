@@ -386,6 +386,8 @@ impl Pipeline {
             })?;
             let scooped = matches!(decision.action, Action::DirectScoop { .. });
             self.dig.decided(scooped.then_some(depth.h_m));
+            // The last layer: scooped against the wall where TargetNet sees it (the stroke
+            // counts toward the dig as the direct scoop it replaces, so the dig stays put).
             let at_floor = matches!(decision.action, Action::DirectScoop { depth }
                 if depth <= self.policy.min_scoop_depth + 1e-4);
             let decision = if at_floor {

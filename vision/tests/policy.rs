@@ -449,6 +449,10 @@ fn deep_food_at_the_floor_is_pushed_through_what_hides_the_floor_to_the_wall() {
     // Nothing hides the floor: nothing to scoop this way.
     let empty = scene_with(&r, centre, &[]);
     assert!(decide_deep_tail(&empty, &r.geometry, &r.params).is_none());
+    // A liquid over the whole floor: the direct scoop stays.
+    let covered = scene_with_hidden(&r, centre, Vec2::ZERO, 0.06);
+    assert!(covered.floor_visible.unwrap() < r.params.tail_floor_visible);
+    assert!(decide_deep_tail(&covered, &r.geometry, &r.params).is_none());
 }
 
 #[test]

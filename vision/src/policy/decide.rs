@@ -122,6 +122,9 @@ pub struct PolicyParams {
     pub stroke_width: f32,
     /// Wide food: the bowl is clear only when at least this share of its floor shows.
     pub clear_floor_visible: f32,
+    /// Deep food at the shallowest direct scoop: scooped against the wall once at least this
+    /// share of the floor shows.
+    pub tail_floor_visible: f32,
     /// Deep food: when LAVA's direct scoops go deeper than h.
     pub dig: DigParams,
 }
@@ -143,6 +146,7 @@ impl PolicyParams {
             jelly_delta: 0.03,
             stroke_width: 0.035,
             clear_floor_visible: p.clear_floor_visible as f32,
+            tail_floor_visible: p.tail_floor_visible as f32,
             dig: DigParams {
                 window: p.dig_window as usize,
                 min_drop: p.dig_min_drop as f32,
@@ -416,13 +420,22 @@ pub const DEEP_TAIL: &str = "deep food at the floor: pushed to the wall and scoo
 
 /// The last layer of deep food, when the direct scoop is at its shallowest: a wall-guided
 /// scoop through what hides the floor (the region no network explains, else the largest found
-/// food), pushed to the wall on the far side of it from the centre. `None` when nothing hides
-/// the floor.
+/// food), pushed to the wall on the far side of it from the centre. `None` (the direct scoop
+/// stays) when nothing hides the floor, or while less than `tail_floor_visible` of the floor
+/// shows: a liquid still covers it (measured on simulated water at 4 cm: the floor reads 0 %
+/// visible while the dig has the direct scoop at its shallowest; a cereal bowl's last layer
+/// starts at 35-45 %).
 pub fn decide_deep_tail(
     scene: &Scene,
     geometry: &BowlGeometry,
     params: &PolicyParams,
 ) -> Option<Decision> {
+    if scene
+        .floor_visible
+        .is_none_or(|v| v < params.tail_floor_visible)
+    {
+        return None;
+    }
     let target = scene.hidden.as_ref().or_else(|| {
         scene
             .food
