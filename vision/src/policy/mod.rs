@@ -55,7 +55,8 @@
 //! `policy.dig_window` direct scoops: the scoop's one path leaves a crater in the centre that
 //! DepthNet, reading the food around it, barely sees (the paper does not say). Once the
 //! direct scoop is down to `policy.min_scoop_depth` (the last layer on the floor), the pipeline
-//! looks with TargetNet and scoops against the wall instead (`decide::decide_deep_tail`): a
+//! looks with TargetNet and, once `policy.tail_floor_visible` of the floor shows (a liquid
+//! still covers it), scoops against the wall instead (`decide::decide_deep_tail`): a
 //! wall-guided stroke from the centre through what hides the floor to the wall beyond it. The
 //! direct scoop's one path through the centre ends 11 mm short of the wall and lifts about one
 //! 12 mm grain of a one-layer pile; pushed against the wall the grains are lifted as a chunk
