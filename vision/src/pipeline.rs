@@ -365,11 +365,9 @@ impl Pipeline {
             let t = Instant::now();
             let depth = self.nets.depthnet.estimate(&image)?;
             times.depthnet_ms = ms(t);
-            if scene.is_none() && depth.h_m < self.policy.deep_clear_depth {
+            if depth.h_m < self.policy.deep_clear_depth {
                 // A low level ends the bowl only where the floor shows: look at it.
-                let (d, s) = self.look_at_bowl(&image, &view, &mut times)?;
-                detections = d;
-                scene = Some(s);
+                self.look_unless_seen(&mut scene, &mut detections, &image, &view, &mut times)?;
             }
             let t = Instant::now();
             let floor_visible = scene.as_ref().and_then(|s| s.floor_visible);
@@ -386,24 +384,22 @@ impl Pipeline {
             })?;
             let scooped = matches!(decision.action, Action::DirectScoop { .. });
             self.dig.decided(scooped.then_some(depth.h_m));
+            times.policy_ms += ms(t);
             // The last layer: scooped against the wall where TargetNet sees it (the stroke
             // counts toward the dig as the direct scoop it replaces, so the dig stays put).
             let at_floor = matches!(decision.action, Action::DirectScoop { depth }
                 if depth <= self.policy.min_scoop_depth + 1e-4);
             let decision = if at_floor {
-                if scene.is_none() {
-                    let (d, s) = self.look_at_bowl(&image, &view, &mut times)?;
-                    detections = d;
-                    scene = Some(s);
-                }
-                scene
+                self.look_unless_seen(&mut scene, &mut detections, &image, &view, &mut times)?;
+                let t = Instant::now();
+                let tail = scene
                     .as_ref()
-                    .and_then(|s| decide_deep_tail(s, &self.geometry, &self.policy))
-                    .unwrap_or(decision)
+                    .and_then(|s| decide_deep_tail(s, &self.geometry, &self.policy));
+                times.policy_ms += ms(t);
+                tail.unwrap_or(decision)
             } else {
                 decision
             };
-            times.policy_ms += ms(t);
             (decision, Some(depth))
         } else {
             let t = Instant::now();
@@ -430,11 +426,12 @@ impl Pipeline {
                         &self.geometry,
                         &self.policy,
                     );
-                    // Every chunk is stuck: try it with another primitive.
+                    // A target at a set-aside place means every chunk is (the others would
+                    // have been decided on): try it another way.
                     let stuck_target = d.target.is_some_and(|t| {
                         t.class == ObservedClass::Chunk && self.stuck.is_set_aside(t.centroid)
                     });
-                    let d = if others.is_none() && stuck_target {
+                    let d = if stuck_target {
                         vary_stuck(d, self.stuck.run(), &self.geometry, &self.policy)
                     } else {
                         d
@@ -467,6 +464,23 @@ impl Pipeline {
             times,
             pick,
         })
+    }
+
+    /// [`Self::look_at_bowl`] unless this frame's `scene` is already there (then as it was).
+    fn look_unless_seen(
+        &mut self,
+        scene: &mut Option<Scene>,
+        detections: &mut Vec<Detection>,
+        image: &Image,
+        view: &CameraView,
+        times: &mut StageTimes,
+    ) -> Result<(), DecideError> {
+        if scene.is_none() {
+            let (d, s) = self.look_at_bowl(image, view, times)?;
+            *detections = d;
+            *scene = Some(s);
+        }
+        Ok(())
     }
 
     /// TargetNet on `image` and the scene it shows (timed into `times`); remembers the bowl.

@@ -335,10 +335,9 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
     let floor_hidden = scene
         .floor_visible
         .is_some_and(|v| v < params.clear_floor_visible);
-    if found_jelly.is_none() {
-        if let Some(h) = scene.hidden.as_ref().filter(|_| floor_hidden) {
-            return scoop_through(h, HIDDEN_SCOOP, geometry, params);
-        }
+    let hidden = scene.hidden.as_ref().filter(|_| floor_hidden);
+    if let (None, Some(h)) = (found_jelly, hidden) {
+        return scoop_through(h, HIDDEN_SCOOP, geometry, params);
     }
     if let Some(j) = found_jelly {
         let in_sector = wrap(j.outermost.to_angle() - params.scoop_heading).abs()
