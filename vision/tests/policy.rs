@@ -547,3 +547,27 @@ fn jelly_scoops_turn_around_the_whole_wall_nearest_the_scoop_heading_first() {
     }
     assert_eq!(jelly_turn(8), turns[0], "then again");
 }
+
+#[test]
+fn an_r1_stroke_whose_dish_would_land_on_a_centre_chunk_waits_for_it() {
+    let r = rig();
+    // The R1 stroke at (0.04, 0) touches down 15 mm short of it with its dish over the centre
+    // chunk; the centre chunk's stroke toward the scoop wall runs into the R1 chunk, and at
+    // +-45 degrees its dish still sweeps it: it goes to the wall at +90 degrees.
+    let chunks = [Vec2::new(0.04, 0.0), Vec2::new(0.0, 0.0)];
+    let s = scene_with(&r, nominal(&r), &chunks);
+    assert_eq!(s.food.len(), 2);
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.region, Some(Region::R2), "{d:?}");
+    assert!(
+        d.target.unwrap().centroid.distance(chunks[1]) < 0.003,
+        "{d:?}"
+    );
+    let (heading, _) = stroke(d.action);
+    let off = wrap(heading.to_angle() - r.params.scoop_heading).abs();
+    assert!((off - PI / 2.0).abs() < 1e-3, "{d:?}");
+    // Alone, the R1 chunk is scooped along its own heading as before.
+    let alone = scene_with(&r, nominal(&r), &chunks[..1]);
+    let d = decide_wide(&alone, &r.geometry, &r.params);
+    assert_eq!(d.region, Some(Region::R1), "{d:?}");
+}

@@ -57,3 +57,96 @@ fn a_gentle_wall_guided_scoop_does_not_break_tofu_and_lifts_it() {
         "the chunk was not lifted: {t:?}"
     );
 }
+
+#[test]
+fn a_wall_guided_stroke_leaves_a_chunk_behind_its_dish_in_the_bowl() {
+    // A chunk on the -x side, under where the spoon's handle passes while the dish slides to
+    // the +x wall, tips up and lifts (the demonstrations' keyframes).
+    let mut cfg = WorldConfig::default();
+    cfg.food.kind = FoodKind::Tofu;
+    cfg.food.chunks = 1;
+    cfg.food.chunk_positions = vec![[-0.038, 0.0]];
+    let mut w = BowlWorld::new(&cfg).unwrap();
+    w.settle(100);
+    let key = |t, x, z, tilt| Key {
+        t,
+        p: [x, 0.0, z],
+        heading: 0.0,
+        tilt,
+        roll: 0.0,
+    };
+    let stroke = TipScript {
+        keys: vec![
+            key(0.0, 0.012, 0.14, 0.57),
+            key(0.9, 0.015, 0.04, 0.37),
+            key(1.5, 0.02, 0.004, 0.30),
+            key(2.5, 0.051, 0.004, 0.20),
+            key(3.1, 0.053, 0.02, -0.13),
+            key(4.0, 0.03, 0.15, -0.13),
+        ],
+    };
+    stroke.play(&mut w, 0.2);
+    let t = w.tally();
+    let c = w.chunks()[0]
+        .bodies
+        .iter()
+        .map(|&b| w.food_centre(&w.food()[b]).z);
+    let top = c.fold(f64::NEG_INFINITY, f64::max) - w.bowl().pose.translation.z;
+    println!("{t:?} highest cell {top:.3} m");
+    assert!(top < 0.03, "the chunk left the floor: {top} m, {t:?}");
+    assert_eq!(t.in_bowl, t.initial, "{t:?}");
+    assert_eq!(t.chunks_broken, 0, "{t:?}");
+}
+
+/// Scripted strokes with the wall-guided demonstrations' keyframes under one chunk `r` from
+/// the centre, the slide `slide_z` above the floor and ending at `wall_x`: how many of
+/// `seeds` chunks (each at its own seeded yaw) break.
+fn broken_by_strokes(r: f64, slide_z: f64, wall_x: f64, seeds: u64) -> usize {
+    (1..=seeds)
+        .filter(|&seed| {
+            let mut cfg = WorldConfig::default();
+            cfg.food.kind = FoodKind::Tofu;
+            cfg.food.chunks = 1;
+            cfg.food.seed = seed;
+            cfg.food.chunk_positions = vec![[r, 0.0]];
+            let mut w = BowlWorld::new(&cfg).unwrap();
+            w.settle(300);
+            let key = |t, x, z, tilt| Key {
+                t,
+                p: [x, 0.0, z],
+                heading: 0.0,
+                tilt,
+                roll: 0.0,
+            };
+            let x0 = r - 0.045;
+            TipScript {
+                keys: vec![
+                    key(0.0, x0 - 0.005, 0.04, 0.37),
+                    key(0.6, x0, slide_z, 0.30),
+                    key(1.6, wall_x, slide_z, 0.20),
+                    key(2.2, wall_x + 0.002, 0.020, -0.13),
+                    key(3.1, 0.030, 0.150, -0.13),
+                ],
+            }
+            .play(&mut w, 0.1);
+            w.chunks()[0].broken
+        })
+        .count()
+}
+
+#[test]
+fn a_wall_guided_slide_low_over_the_floor_gets_under_tofu_without_breaking_it() {
+    // The demonstrations' slide: 4 mm above the floor to 51 mm from the centre; before, 6 mm
+    // to 53 mm, which pushed the chunk into the wall and broke it about two times in three.
+    let (mut low, mut high) = (0, 0);
+    for r in [0.025, 0.035, 0.045] {
+        low += broken_by_strokes(r, 0.004, 0.051, 8);
+        high += broken_by_strokes(r, 0.006, 0.053, 8);
+    }
+    println!("broken of 24: slide at 4 mm {low}, at 6 mm {high}");
+    assert!(low <= 6, "{low} of 24 chunks broke under the low slide");
+    assert!(
+        low < high,
+        "low slide {low} broke no fewer than the high one {high}"
+    );
+}

@@ -121,6 +121,11 @@ pub struct PolicyParams {
     pub jelly_delta: f32,
     /// Width of the corridor a wall-guided stroke sweeps (the spoon's dish), m.
     pub stroke_width: f32,
+    /// Length of the spoon's dish behind its tip, m.
+    pub dish_length: f32,
+    /// A wall-guided stroke touches down this far short of its target (the planner's
+    /// `touchdown_behind`), m.
+    pub touchdown_behind: f32,
     /// Wide food: the bowl is clear only when at least this share of its floor shows.
     pub clear_floor_visible: f32,
     /// Deep food at the shallowest direct scoop: scooped against the wall once at least this
@@ -146,6 +151,8 @@ impl PolicyParams {
             align_wall_margin: 0.005,
             jelly_delta: 0.03,
             stroke_width: 0.035,
+            dish_length: 0.05,
+            touchdown_behind: 0.015,
             clear_floor_visible: p.clear_floor_visible as f32,
             tail_floor_visible: p.tail_floor_visible as f32,
             dig: DigParams {
@@ -210,6 +217,37 @@ fn stroke_hits_other(target: &Food, dir: Vec2, others: &[&Food], params: &Policy
     })
 }
 
+/// Whether the dish of a wall-guided stroke at `target` along `dir` comes down on another
+/// chunk: the spoon touches down `touchdown_behind` short of the target with its dish (as long
+/// as `dish_length`) behind the touchdown point, on the stroke's line through the bowl centre.
+/// A chunk under it is pressed onto the floor (and breaks) instead of being pushed.
+fn landing_hits_other(target: &Food, dir: Vec2, others: &[&Food], params: &PolicyParams) -> bool {
+    let touchdown = target.centroid.dot(dir) - params.touchdown_behind;
+    others.iter().any(|o| {
+        if o.index == target.index {
+            return false;
+        }
+        let along = o.centroid.dot(dir);
+        let under = along < touchdown && along + o.extent > touchdown - params.dish_length;
+        under && o.centroid.perp_dot(dir).abs() < 0.5 * params.stroke_width + o.extent
+    })
+}
+
+/// Whether a wall-guided stroke at `target` along `dir` meets no other chunk: none on its way
+/// to the wall, none under its dish where it lands.
+fn stroke_is_clear(target: &Food, dir: Vec2, others: &[&Food], params: &PolicyParams) -> bool {
+    !stroke_hits_other(target, dir, others, params)
+        && !landing_hits_other(target, dir, others, params)
+}
+
+/// Headings a chunk in the centre may be pushed along to a wall when the scoop heading's
+/// stroke meets another chunk: every 45 degrees from the scoop heading.
+fn centre_headings(params: &PolicyParams) -> impl Iterator<Item = Vec2> + '_ {
+    [1.0f32, -1.0, 2.0, -2.0, 3.0, -3.0, 4.0]
+        .into_iter()
+        .map(move |k| Vec2::from_angle(params.scoop_heading + k * PI / 4.0))
+}
+
 fn wall_guided(target: &Food, heading: Vec2, geometry: &BowlGeometry) -> Action {
     // The target's distance along the stroke's heading, on the floor.
     let delta = target
@@ -253,10 +291,14 @@ pub fn jelly_turn(strokes: u32) -> f32 {
 
 /// The decision for wide food (chunks and jelly) in `scene`.
 ///
-/// 1. R1 first, the chunk closest to the wall (largest delta) whose stroke sweeps no other
-///    chunk: a wall-guided scoop along its own heading from the centre.
+/// 1. R1 first, the chunk closest to the wall (largest delta) whose stroke is clear (sweeps
+///    no other chunk on its way to the wall, and its dish lands on none): a wall-guided scoop
+///    along its own heading from the centre.
 /// 2. Then R2, the chunk nearest the centre: a wall-guided scoop along the scoop heading
-///    (the stroke pushes it to the R1 wall, then scoops it there).
+///    (the stroke pushes it to the R1 wall, then scoops it there). While no R1 stroke is
+///    clear, R2 goes first if its stroke is clear toward the scoop wall or, failing that,
+///    toward another wall (every 45 degrees); else R1 as in 1, preferring a stroke whose
+///    dish lands on no chunk over one that only sweeps none, then the R2 stroke.
 /// 3. Then R3: an align toward the centre (it becomes R2), or, for a chunk at the wall where
 ///    the spoon cannot land behind it, a wall-guided scoop against its own wall.
 /// 4. No chunk but jelly (found, or the part of the floor that does not show while too little
@@ -286,9 +328,35 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
 
     let mut r1: Vec<&Food> = of(Region::R1).collect();
     r1.sort_by(|a, b| b.delta.total_cmp(&a.delta));
-    let clear = |f: &&&Food| !stroke_hits_other(f, f.centroid.normalize_or_zero(), &chunks, params);
-    if let Some(t) = r1.iter().find(clear).or(r1.first()) {
-        let action = wall_guided(t, t.centroid.normalize_or(scoop_dir), geometry);
+    let own = |f: &Food| f.centroid.normalize_or(scoop_dir);
+    let r1_clear = r1
+        .iter()
+        .find(|f| stroke_is_clear(f, own(f), &chunks, params));
+    let r2 = of(Region::R2).min_by(|a, b| a.delta.total_cmp(&b.delta));
+    // No R1 stroke is clear: a centre chunk goes first where its stroke is (toward the scoop
+    // wall, else toward another wall).
+    let r2_clear = r2.filter(|_| r1_clear.is_none()).and_then(|t| {
+        std::iter::once(scoop_dir)
+            .chain(centre_headings(params))
+            .find(|d| stroke_is_clear(t, *d, &chunks, params))
+            .map(|d| (t, d))
+    });
+    if let Some((t, d)) = r2_clear {
+        let why = if d == scoop_dir {
+            "R2: pushed to the scoop wall and scooped"
+        } else {
+            "R2: pushed to a clear wall and scooped"
+        };
+        return decision(wall_guided(t, d, geometry), t, Region::R2, why);
+    }
+    let landing_clear = |f: &&&Food| !landing_hits_other(f, own(f), &chunks, params);
+    let stroke_clear = |f: &&&Food| !stroke_hits_other(f, own(f), &chunks, params);
+    let r1_pick = r1_clear
+        .or_else(|| r1.iter().find(landing_clear))
+        .or_else(|| r1.iter().find(stroke_clear))
+        .or(r1.first());
+    if let Some(t) = r1_pick {
+        let action = wall_guided(t, own(t), geometry);
         return decision(
             action,
             t,
@@ -296,7 +364,7 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
             "R1: wall-guided scoop against its wall",
         );
     }
-    if let Some(t) = of(Region::R2).min_by(|a, b| a.delta.total_cmp(&b.delta)) {
+    if let Some(t) = r2 {
         let action = wall_guided(t, scoop_dir, geometry);
         return decision(
             action,

@@ -29,7 +29,12 @@
 //! Which target comes first (the paper does not say): R1 before R2 before R3, and within R1
 //! the chunk closest to the wall (largest delta) whose stroke sweeps no other chunk, so that
 //! every stroke has the wall behind its target and meets nothing on the way (the paper's
-//! "identifying the target instance to not collide with other instances"). An R1 chunk is
+//! "identifying the target instance to not collide with other instances"). A stroke is clear
+//! only if its dish also lands on no chunk: the spoon touches down 15 mm short of its target
+//! with 5 cm of dish behind that point, and a chunk under it is pressed onto the floor (in
+//! the bowl world, it breaks). While no R1 stroke is clear, a centre chunk goes first along
+//! a clear heading (the scoop heading, else every 45 degrees); in a bowl too crowded for any
+//! clear stroke, R1 goes first as before, landing clear where it can. An R1 chunk is
 //! scooped along its own heading from the centre (delta = its centroid distance, gamma =
 //! atan2(yb - yt, xb - xt)). An R2 chunk's "pre-scooping alignment towards the wall" is the
 //! wall-guided stroke itself, made along the scoop heading: the spoon lands on the centre

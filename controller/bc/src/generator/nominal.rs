@@ -11,6 +11,14 @@
 //! scripted scoops (`lava_sim::scene::TipScript`), which lift food there. Every waypoint lies inside the default
 //! [`crate::BowlGeometry`] (or above it) and is reachable by the UR5e with the
 //! default bowl pose and spoon.
+//!
+//! The wall-guided slide runs with the tip 4 mm above the floor (the bowl's
+//! `floor_clearance`; the plate's leading edge about 1 mm over it) and ends
+//! 4 mm short of the floor's edge: low enough that the dish gets under a tofu
+//! chunk instead of pushing it into the wall. At 6 mm, to 2 mm short of the
+//! edge, scripted strokes broke 14 of 24 chunks, at 4 mm 4 of 24
+//! (`lava-sim`'s `world_tofu` test), and the table's tofu bowls broke
+//! 12 chunks in 6 bowls (seed 7305) against 5.
 
 use crate::family::TrajectoryFamily;
 use crate::waypoint_path::Waypoint;
@@ -36,11 +44,11 @@ pub fn nominal_waypoints(family: TrajectoryFamily, food_depth: f64) -> Vec<Waypo
             // approach above and behind the target, the dish nearly level
             wp(-0.030, 0.0, 0.040, 1.20, 0.9),
             // descend behind the target to the floor
-            wp(-0.025, 0.0, 0.006, 1.27, 0.6),
+            wp(-0.025, 0.0, 0.004, 1.27, 0.6),
             // slide under the target towards the wall
-            wp(0.053, 0.0, 0.006, 1.37, 1.0),
+            wp(0.051, 0.0, 0.004, 1.37, 1.0),
             // tip the dish up against the wall
-            wp(0.055, 0.0, 0.020, 1.70, 0.6),
+            wp(0.053, 0.0, 0.020, 1.70, 0.6),
             // lift out of the bowl, dish up
             wp(0.030, 0.0, 0.150, 1.70, 0.9),
         ],

@@ -11,6 +11,10 @@ use nalgebra::Vector3;
 use rand::Rng;
 use std::f64::consts::TAU;
 
+/// The lowest an in-bowl waypoint goes, m: the bowl's `floor_clearance` (the wall-guided
+/// slide's height).
+const LOWEST_TIP_Z: f64 = 0.004;
+
 /// One sinusoidal tremor component.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TremorComponent {
@@ -118,7 +122,7 @@ impl HumanVariation {
                 } else {
                     w.position.x = origin_x + (w.position.x - origin_x) * self.amplitude;
                     if w.position.z < 0.06 {
-                        w.position.z = (w.position.z + self.depth_offset).max(0.006);
+                        w.position.z = (w.position.z + self.depth_offset).max(LOWEST_TIP_Z);
                     }
                 }
                 if self.outlier && (2..nominal.len().saturating_sub(1)).contains(&k) {

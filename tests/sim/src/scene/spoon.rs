@@ -6,6 +6,13 @@
 //! just below x = 0 and its rims rise to x = `dish_rim`; the handle runs from the dish back to
 //! the flange. The pose is only ever changed through [`Spoon::pose_next`] (a kinematic target,
 //! so the solver sees the spoon's velocity) or [`Spoon::teleport`].
+//!
+//! Only the dish collides with food; the handle is drawn (it is in [`Spoon::boxes`]) but has
+//! no collider. A kinematic 3 mm plate coming down on a tofu chunk that the floor holds cannot
+//! push it away: the solver lets it sink into the chunk until it lies between the chunk's
+//! cells, and the stroke's lift then carries the chunk out of the bowl on the handle (25 % of
+//! a tofu-4 bowl spilled that way, seed 20261224). A spoon's handle does no such thing; what it
+//! does do (nudge a chunk behind the dish) is left out rather than modelled wrongly.
 
 use crate::scene::convert::to_pose;
 use lava_config::world::SpoonConfig;
@@ -59,13 +66,8 @@ impl Spoon {
                 [rim / 2.0, 0.0015, l / 2.0],
             ));
         }
-        let handle_len = (cfg.length - l).max(0.0);
-        if handle_len > 0.0 {
-            boxes.push((
-                [-PLATE / 2.0, 0.0, -l - handle_len / 2.0],
-                [PLATE / 2.0, 0.004, handle_len / 2.0],
-            ));
-        }
+        // The dish is what touches food: the handle is drawn, not collided (see the module
+        // doc).
         for (c, h) in &boxes {
             world.insert_collider(
                 ColliderBuilder::cuboid(h[0] as f32, h[1] as f32, h[2] as f32)
@@ -73,6 +75,13 @@ impl Spoon {
                     .friction(0.4),
                 Some(handle),
             );
+        }
+        let handle_len = (cfg.length - l).max(0.0);
+        if handle_len > 0.0 {
+            boxes.push((
+                [-PLATE / 2.0, 0.0, -l - handle_len / 2.0],
+                [PLATE / 2.0, 0.004, handle_len / 2.0],
+            ));
         }
         boxes.shrink_to_fit();
         Spoon {
