@@ -61,3 +61,29 @@ fn generated_demos_read_back_valid_at_500_hz() {
         }
     }
 }
+
+#[test]
+fn the_wall_guided_median_slides_low_over_the_floor_to_near_its_edge() {
+    // The library the evaluation harness fits by default (25 generated demos per family,
+    // seed 1): the dish must get under a chunk at the wall (a slide that stops 6 mm short
+    // of the floor's edge lifted no fruit there), low over the floor.
+    let library = common::small_library(25, 1);
+    let wall = library.family(TrajectoryFamily::WallGuidedScoop).unwrap();
+    let z_min = wall
+        .tip_in_bowl
+        .iter()
+        .map(|p| p.position[2])
+        .fold(f64::INFINITY, f64::min);
+    let reach = wall
+        .tip_in_bowl
+        .iter()
+        .filter(|p| p.position[2] <= z_min + 0.003)
+        .map(|p| p.position[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    println!("lowest tip {z_min:.4} m, slide reaches x = {reach:.4} m");
+    assert!((0.0035..=0.0055).contains(&z_min), "lowest tip {z_min} m");
+    assert!(
+        (0.049..0.055).contains(&reach),
+        "the slide ends at x = {reach} m"
+    );
+}

@@ -136,11 +136,12 @@ fn broken_by_strokes(r: f64, slide_z: f64, wall_x: f64, seeds: u64) -> usize {
 
 #[test]
 fn a_wall_guided_slide_low_over_the_floor_gets_under_tofu_without_breaking_it() {
-    // The demonstrations' slide: 4 mm above the floor to 51 mm from the centre; before, 6 mm
-    // to 53 mm, which pushed the chunk into the wall and broke it about two times in three.
+    // The demonstrations' slide, 4 mm above the floor, to 2 mm short of the floor's edge
+    // (the fitted median ends about 2 mm shorter still); before, 6 mm above it, which pushed
+    // the chunk into the wall and broke it more often than not.
     let (mut low, mut high) = (0, 0);
     for r in [0.025, 0.035, 0.045] {
-        low += broken_by_strokes(r, 0.004, 0.051, 8);
+        low += broken_by_strokes(r, 0.004, 0.053, 8);
         high += broken_by_strokes(r, 0.006, 0.053, 8);
     }
     println!("broken of 24: slide at 4 mm {low}, at 6 mm {high}");

@@ -13,12 +13,14 @@
 //! default bowl pose and spoon.
 //!
 //! The wall-guided slide runs with the tip 4 mm above the floor (the bowl's
-//! `floor_clearance`; the plate's leading edge about 1 mm over it) and ends
-//! 4 mm short of the floor's edge: low enough that the dish gets under a tofu
-//! chunk instead of pushing it into the wall. At 6 mm, to 2 mm short of the
-//! edge, scripted strokes broke 14 of 24 chunks, at 4 mm 4 of 24
-//! (`lava-sim`'s `world_tofu` test), and the table's tofu bowls broke
-//! 12 chunks in 6 bowls (seed 7305) against 5.
+//! `floor_clearance`; the plate's leading edge about 1 mm over it) to 2 mm
+//! short of the floor's edge (the fitted median, its corner rounded, to about
+//! 5 mm short): low enough that the dish gets under a tofu chunk instead of
+//! pushing it into the wall. At 6 mm scripted strokes broke 14 of 24 chunks,
+//! at 4 mm 6 of 24 (`lava-sim`'s `world_tofu` test); LAVA's tofu bowls
+//! (seed 7305, 6 bowls) broke 3 chunks against 12. A slide that ends 6 mm
+//! short lifted no fruit chunk from against the wall (0 of 8 scripted
+//! strokes; 4 mm short: 6 of 8).
 
 use crate::family::TrajectoryFamily;
 use crate::waypoint_path::Waypoint;
@@ -46,9 +48,9 @@ pub fn nominal_waypoints(family: TrajectoryFamily, food_depth: f64) -> Vec<Waypo
             // descend behind the target to the floor
             wp(-0.025, 0.0, 0.004, 1.27, 0.6),
             // slide under the target towards the wall
-            wp(0.051, 0.0, 0.004, 1.37, 1.0),
+            wp(0.053, 0.0, 0.004, 1.37, 1.0),
             // tip the dish up against the wall
-            wp(0.053, 0.0, 0.020, 1.70, 0.6),
+            wp(0.055, 0.0, 0.020, 1.70, 0.6),
             // lift out of the bowl, dish up
             wp(0.030, 0.0, 0.150, 1.70, 0.9),
         ],
