@@ -58,23 +58,34 @@ fn a_gentle_wall_guided_scoop_does_not_break_tofu_and_lifts_it() {
     );
 }
 
-#[test]
-fn a_wall_guided_stroke_leaves_a_chunk_behind_its_dish_in_the_bowl() {
-    // A chunk on the -x side, under where the spoon's handle passes while the dish slides to
-    // the +x wall, tips up and lifts (the demonstrations' keyframes).
+/// One tofu chunk `x` along the bowl's x axis (seeded yaw), settled for `settle` steps.
+fn chunk_at(x: f64, seed: u64, settle: usize) -> BowlWorld {
     let mut cfg = WorldConfig::default();
     cfg.food.kind = FoodKind::Tofu;
     cfg.food.chunks = 1;
-    cfg.food.chunk_positions = vec![[-0.038, 0.0]];
+    cfg.food.seed = seed;
+    cfg.food.chunk_positions = vec![[x, 0.0]];
     let mut w = BowlWorld::new(&cfg).unwrap();
-    w.settle(100);
-    let key = |t, x, z, tilt| Key {
+    w.settle(settle);
+    w
+}
+
+/// A keyframe of a stroke along the bowl's +x axis.
+fn key(t: f64, x: f64, z: f64, tilt: f64) -> Key {
+    Key {
         t,
         p: [x, 0.0, z],
         heading: 0.0,
         tilt,
         roll: 0.0,
-    };
+    }
+}
+
+#[test]
+fn a_wall_guided_stroke_leaves_a_chunk_behind_its_dish_in_the_bowl() {
+    // A chunk on the -x side, under where the spoon's handle passes while the dish slides to
+    // the +x wall, tips up and lifts (the demonstrations' keyframes).
+    let mut w = chunk_at(-0.038, 1, 100);
     let stroke = TipScript {
         keys: vec![
             key(0.0, 0.012, 0.14, 0.57),
@@ -104,20 +115,7 @@ fn a_wall_guided_stroke_leaves_a_chunk_behind_its_dish_in_the_bowl() {
 fn broken_by_strokes(r: f64, slide_z: f64, wall_x: f64, seeds: u64) -> usize {
     (1..=seeds)
         .filter(|&seed| {
-            let mut cfg = WorldConfig::default();
-            cfg.food.kind = FoodKind::Tofu;
-            cfg.food.chunks = 1;
-            cfg.food.seed = seed;
-            cfg.food.chunk_positions = vec![[r, 0.0]];
-            let mut w = BowlWorld::new(&cfg).unwrap();
-            w.settle(300);
-            let key = |t, x, z, tilt| Key {
-                t,
-                p: [x, 0.0, z],
-                heading: 0.0,
-                tilt,
-                roll: 0.0,
-            };
+            let mut w = chunk_at(r, seed, 300);
             let x0 = r - 0.045;
             TipScript {
                 keys: vec![
