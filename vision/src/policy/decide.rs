@@ -117,7 +117,9 @@ pub struct PolicyParams {
     pub align_behind: f32,
     /// Clearance the align landing keeps from the wall (the planner's `wall_margin`), m.
     pub align_wall_margin: f32,
-    /// Distance from the centre at which a jelly region is scooped, m.
+    /// Distance from the centre at which a jelly region is scooped, m: 0, so that the stroke
+    /// starts on the far side of the centre and pushes a whole radius of cubes to the wall
+    /// (from 3 cm out it took half as much: seed 7305, 600 s, jelly-4cm 13 -> 29 % eaten).
     pub jelly_delta: f32,
     /// Width of the corridor a wall-guided stroke sweeps (the spoon's dish), m.
     pub stroke_width: f32,
@@ -149,7 +151,7 @@ impl PolicyParams {
             min_scoop_depth: p.min_scoop_depth as f32,
             align_behind: 0.02,
             align_wall_margin: 0.005,
-            jelly_delta: 0.03,
+            jelly_delta: 0.0,
             stroke_width: 0.035,
             dish_length: 0.05,
             touchdown_behind: 0.015,
