@@ -163,3 +163,57 @@ fn the_floor_is_curved_by_its_sag_and_the_food_rests_on_it() {
         "on a floor sagging 6 mm the lowest grain rests lower: {curved:.4} m vs {flat:.4} m"
     );
 }
+
+/// Scripted wall-guided strokes at a fruit chunk against the +x wall (43 mm out), the slide
+/// 4 mm over the floor and ending at `wall_x`: how many of 8 seeded chunks it lifts.
+fn fruit_lifted_by_slides_to(wall_x: f64, tip_up_x: f64) -> usize {
+    (1..=8u64)
+        .filter(|&seed| {
+            let mut cfg = WorldConfig::default();
+            cfg.food.kind = FoodKind::Fruit;
+            cfg.food.depth = 0.0;
+            cfg.food.chunks = 1;
+            cfg.food.seed = seed;
+            cfg.food.chunk_positions = vec![[0.043, 0.0]];
+            let mut w = BowlWorld::new(&cfg).unwrap();
+            w.settle(300);
+            let key = |t, x, z, tilt| Key {
+                t,
+                p: [x, 0.0, z],
+                heading: 0.0,
+                tilt,
+                roll: 0.0,
+            };
+            TipScript {
+                keys: vec![
+                    key(0.0, 0.023, 0.04, 0.37),
+                    key(0.6, 0.028, 0.004, 0.30),
+                    key(1.6, wall_x, 0.004, 0.20),
+                    key(2.2, tip_up_x, 0.020, -0.13),
+                    key(3.1, 0.030, 0.150, -0.13),
+                ],
+            }
+            .play(&mut w, 0.1);
+            let t = w.tally();
+            t.in_spoon > 0.5 * t.initial
+        })
+        .count()
+}
+
+#[test]
+fn a_wall_guided_slide_must_reach_near_the_floors_edge_to_lift_fruit_off_the_wall() {
+    // The floor's edge is 55 mm out: 4 mm short gets under the chunk, 6 mm short does not
+    // (where the demonstrations' fitted median would end with its slide keyframe 2 mm
+    // further in).
+    let near = fruit_lifted_by_slides_to(0.051, 0.053);
+    let short = fruit_lifted_by_slides_to(0.049, 0.049);
+    println!("fruit lifted of 8: slide to 51 mm {near}, to 49 mm {short}");
+    assert!(
+        near >= 5,
+        "only {near} of 8 lifted from 4 mm short of the edge"
+    );
+    assert!(
+        short < near,
+        "6 mm short lifted {short}, no fewer than 4 mm short ({near})"
+    );
+}

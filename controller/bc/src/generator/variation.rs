@@ -6,14 +6,11 @@
 //! so one seed always gives the same variation; tremor is a sum of sinusoids
 //! (6–11 Hz, sub-millimetre), damped to 20 % while the hand rests.
 
+use crate::bowl::BowlGeometry;
 use crate::waypoint_path::Waypoint;
 use nalgebra::Vector3;
 use rand::Rng;
 use std::f64::consts::TAU;
-
-/// The lowest an in-bowl waypoint goes, m: the bowl's `floor_clearance` (the wall-guided
-/// slide's height).
-const LOWEST_TIP_Z: f64 = 0.004;
 
 /// One sinusoidal tremor component.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,6 +106,8 @@ impl HumanVariation {
     /// The nominal waypoints with this variation's geometry and timing.
     pub fn apply(&self, nominal: &[Waypoint]) -> Vec<Waypoint> {
         let origin_x = nominal.get(2).map_or(0.0, |w| w.position.x);
+        // No in-bowl waypoint below the floor clearance (the wall-guided slide's height).
+        let lowest = BowlGeometry::default().floor_clearance;
         nominal
             .iter()
             .enumerate()
@@ -122,7 +121,7 @@ impl HumanVariation {
                 } else {
                     w.position.x = origin_x + (w.position.x - origin_x) * self.amplitude;
                     if w.position.z < 0.06 {
-                        w.position.z = (w.position.z + self.depth_offset).max(LOWEST_TIP_Z);
+                        w.position.z = (w.position.z + self.depth_offset).max(lowest);
                     }
                 }
                 if self.outlier && (2..nominal.len().saturating_sub(1)).contains(&k) {
