@@ -16,6 +16,7 @@ pub fn planner_config(workcell: &WorkcellConfig) -> PlannerConfig {
         bowl_pose: BowlPose { x, y, z, yaw },
         bowl: BowlGeometry {
             floor_radius: b.floor_radius,
+            floor_sag: b.floor_sag,
             rim_radius: b.rim_radius,
             height: b.depth,
             ..BowlGeometry::default()

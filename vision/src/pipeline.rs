@@ -12,10 +12,10 @@
 
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
-    build_scene, build_scene_in, decide_deep, decide_deep_tail, decide_fts, decide_wide,
-    jelly_turn, vary_stuck, Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig,
-    LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind, PolicyParams, Scene,
-    SceneError, SceneParams, StuckChunks, JELLY_SCOOP,
+    build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, jelly_turn, vary_stuck,
+    Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, LavaLow, LavaLowParams,
+    Observation, ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams,
+    StuckChunks, JELLY_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -385,21 +385,6 @@ impl Pipeline {
             let scooped = matches!(decision.action, Action::DirectScoop { .. });
             self.dig.decided(scooped.then_some(depth.h_m));
             times.policy_ms += ms(t);
-            // The last layer: scooped against the wall where TargetNet sees it (the stroke
-            // counts toward the dig as the direct scoop it replaces, so the dig stays put).
-            let at_floor = matches!(decision.action, Action::DirectScoop { depth }
-                if depth <= self.policy.min_scoop_depth + 1e-4);
-            let decision = if at_floor {
-                self.look_unless_seen(&mut scene, &mut detections, &image, &view, &mut times)?;
-                let t = Instant::now();
-                let tail = scene
-                    .as_ref()
-                    .and_then(|s| decide_deep_tail(s, &self.geometry, &self.policy));
-                times.policy_ms += ms(t);
-                tail.unwrap_or(decision)
-            } else {
-                decision
-            };
             (decision, Some(depth))
         } else {
             let t = Instant::now();

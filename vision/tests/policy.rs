@@ -16,9 +16,9 @@ use lava_vision::camera_pose::camera_pose;
 use lava_vision::mask::Mask;
 use lava_vision::policy::decide::{gamma_of, wrap};
 use lava_vision::policy::{
-    build_scene, decide_deep, decide_deep_tail, decide_wide, region_of, vary_stuck, Action,
-    BowlGeometry, CameraView, Decision, Observation, ObservedClass, PolicyParams, Region, Scene,
-    SceneParams, DEEP_TAIL, HIDDEN_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
+    build_scene, decide_deep, decide_wide, region_of, vary_stuck, Action, BowlGeometry, CameraView,
+    Decision, Observation, ObservedClass, PolicyParams, Region, Scene, SceneParams, HIDDEN_SCOOP,
+    STUCK_ALIGNED, STUCK_TURNED,
 };
 use proptest::prelude::*;
 use std::f32::consts::PI;
@@ -428,31 +428,6 @@ fn a_small_patch_of_food_no_network_found_is_scooped_not_called_done() {
     assert_eq!(d.why, HIDDEN_SCOOP, "{d:?}");
     let (heading, _) = stroke(d.action);
     assert!(heading.dot(at.normalize()) > 0.95, "{d:?}");
-}
-
-#[test]
-fn deep_food_at_the_floor_is_pushed_through_what_hides_the_floor_to_the_wall() {
-    let r = rig();
-    let centre = nominal(&r);
-    let at = Vec2::new(-0.02, 0.02);
-    let s = scene_with_hidden(&r, centre, at, 0.02);
-    let d = decide_deep_tail(&s, &r.geometry, &r.params).unwrap();
-    assert_eq!(d.why, DEEP_TAIL);
-    let (heading, delta) = stroke(d.action);
-    assert!(heading.dot(at.normalize()) > 0.98, "{d:?}");
-    assert!((delta - at.length()).abs() < 0.006, "{d:?}");
-    // Food at the centre goes to the scoop wall.
-    let s = scene_with_hidden(&r, centre, Vec2::ZERO, 0.02);
-    let (heading, _) = stroke(decide_deep_tail(&s, &r.geometry, &r.params).unwrap().action);
-    let scoop = Vec2::from_angle(r.params.scoop_heading);
-    assert!(heading.dot(scoop) > 0.99, "{heading:?}");
-    // Nothing hides the floor: nothing to scoop this way.
-    let empty = scene_with(&r, centre, &[]);
-    assert!(decide_deep_tail(&empty, &r.geometry, &r.params).is_none());
-    // A liquid over the whole floor: the direct scoop stays.
-    let covered = scene_with_hidden(&r, centre, Vec2::ZERO, 0.06);
-    assert!(covered.floor_visible.unwrap() < r.params.tail_floor_visible);
-    assert!(decide_deep_tail(&covered, &r.geometry, &r.params).is_none());
 }
 
 #[test]

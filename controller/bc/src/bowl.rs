@@ -65,8 +65,11 @@ impl BowlPose {
 /// Inner shape of the bowl, as the planner needs it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BowlGeometry {
-    /// Radius of the flat inner floor (m): where the floor meets the wall.
+    /// Radius of the inner floor (m): where the floor meets the wall.
     pub floor_radius: f64,
+    /// How much lower the floor's centre is than its edge (m): the floor is a shallow cone
+    /// (a real bowl's curved bottom; see [`BowlGeometry::floor_z`]).
+    pub floor_sag: f64,
     /// Inner radius at the rim (m).
     pub rim_radius: f64,
     /// Rim height above the inner bottom (m).
@@ -80,9 +83,22 @@ impl Default for BowlGeometry {
     fn default() -> Self {
         Self {
             floor_radius: 0.055,
+            floor_sag: 0.003,
             rim_radius: 0.075,
             height: 0.06,
             floor_clearance: 0.004,
         }
+    }
+}
+
+impl BowlGeometry {
+    /// Height of the floor `r` (m) from the bowl's axis, relative to its edge (z = 0 of the
+    /// bowl frame): `-floor_sag` on the axis, rising linearly to 0 at `floor_radius` and
+    /// beyond (the same cone `lava-sim` builds from the workcell).
+    pub fn floor_z(&self, r: f64) -> f64 {
+        if self.floor_radius <= 0.0 {
+            return 0.0;
+        }
+        -self.floor_sag * (1.0 - r / self.floor_radius).clamp(0.0, 1.0)
     }
 }

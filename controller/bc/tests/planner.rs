@@ -380,3 +380,39 @@ fn the_fixed_scoop_turns_the_dish_level_by_the_papers_angle_within_the_limits() 
     let again = p.plan(&Primitive::FixedScoop, &HOME_JOINTS).unwrap();
     assert_eq!(again.sample(1.3).q, traj.sample(1.3).q);
 }
+
+#[test]
+fn a_shallow_direct_scoop_keeps_its_clearance_over_the_curved_floor() {
+    use lava_bc::planner::path_transform::primitive_tip_path;
+    let tip_lows = |sag: f64| {
+        let mut cfg = PlannerConfig::default();
+        cfg.bowl.floor_sag = sag;
+        let (path, _) =
+            primitive_tip_path(library(), &cfg, &Primitive::DirectScoop { depth: 0.0 }).unwrap();
+        // The lowest tip over the floor (worst clearance) and the lowest tip near the axis.
+        let over = path
+            .iter()
+            .map(|p| {
+                let t = p.translation.vector;
+                t.z - cfg.bowl.floor_z(t.x.hypot(t.y))
+            })
+            .fold(f64::INFINITY, f64::min);
+        let centre = path
+            .iter()
+            .filter(|p| p.translation.vector.x.abs() < 0.01)
+            .map(|p| p.translation.z)
+            .fold(f64::INFINITY, f64::min);
+        (over, centre, cfg.bowl.floor_clearance)
+    };
+    let (over, centre, clearance) = tip_lows(0.003);
+    assert!(
+        over >= clearance - 1e-9,
+        "the tip came {over} m over the curved floor (clearance {clearance})"
+    );
+    // Near the axis the floor is 2.5 to 3 mm lower than at its edge: so is the tip.
+    let (_, flat_centre, _) = tip_lows(0.0);
+    assert!(
+        centre < flat_centre - 0.002,
+        "over the curved floor the tip's lowest at the centre is {centre}, flat {flat_centre}"
+    );
+}

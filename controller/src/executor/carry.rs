@@ -2,7 +2,7 @@
 //! [`ViaMove`]s through joints solved along Cartesian paths:
 //! - the lift: one joint move to the spoon `lift_height` straight above the trajectory's end
 //!   in the carry orientation ([`carry_orientation`]: level, the scoop's heading, the tip
-//!   raised by `carry_tilt` so the food rests on the back rim, not the low tip lip);
+//!   raised by `carry_tilt` so the food rests on the back rim, not at the bare tip);
 //! - the carry to the bite-transfer pose, the dish level and tipped back the whole way while
 //!   the heading turns to the transfer pose's (with `heading = "taught"`; none with
 //!   `"scoop"`) and the pitch to its pitch plus the same tilt.

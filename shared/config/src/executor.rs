@@ -25,7 +25,7 @@ pub struct ExecutorRaw {
     pub move_acceleration: f64,
     /// From the lift to the bite transfer the dish is carried level and tipped back by this
     /// angle (its tip raised toward the handle side's full rim), rad: food settles against the
-    /// back rim instead of rolling out over the low tip lip.
+    /// back rim instead of rolling out over the bare tip.
     pub carry_tilt: f64,
     /// While waiting, the command stream counts as stale after this long without a message, s.
     pub vision_stale_after_s: f64,

@@ -166,9 +166,6 @@ pub struct PolicyRaw {
     pub bowl_refresh_deep: i64,
     /// Wide food: the bowl is clear only when at least this share of its floor shows as bowl.
     pub clear_floor_visible: f64,
-    /// Deep food at the shallowest direct scoop: scooped against the wall once at least this
-    /// share of the floor shows (the last layer lies in patches; liquid still covers it).
-    pub tail_floor_visible: f64,
     /// Deep food: LAVA digs deeper than h when h has fallen less than `dig_min_drop` over this
     /// many direct scoops.
     pub dig_window: i64,
@@ -196,7 +193,6 @@ impl Default for PolicyRaw {
             min_bowl_area_px: 5000.0,
             bowl_refresh_deep: 3,
             clear_floor_visible: 0.95,
-            tail_floor_visible: 0.25,
             dig_window: 3,
             dig_min_drop: 0.002,
             dig_step: 0.005,
@@ -251,8 +247,6 @@ pub struct PolicyParams {
     pub bowl_refresh_deep: u32,
     /// Wide food: share of the floor that must show for the bowl to be clear.
     pub clear_floor_visible: f64,
-    /// Deep food: share of the floor that must show for the last layer's wall scoop.
-    pub tail_floor_visible: f64,
     /// Deep food: direct scoops per progress check of h.
     pub dig_window: u32,
     /// Deep food: the fall in h that counts as progress, m.
@@ -426,12 +420,6 @@ impl PolicyRaw {
             clear_floor_visible: in_range(
                 "policy.clear_floor_visible",
                 self.clear_floor_visible,
-                0.0,
-                1.0,
-            )?,
-            tail_floor_visible: in_range(
-                "policy.tail_floor_visible",
-                self.tail_floor_visible,
                 0.0,
                 1.0,
             )?,

@@ -37,8 +37,11 @@ pub struct WorkcellFile {
 pub struct BowlRaw {
     /// Inner diameter at the rim, m.
     pub diameter: f64,
-    /// Inner diameter of the flat floor, m.
+    /// Inner diameter of the floor, m: where the floor meets the wall.
     pub floor_diameter: f64,
+    /// How much lower the floor's centre is than its edge, m (a real bowl's bottom is curved:
+    /// loose food gathers in the middle; 0 = a flat floor).
+    pub floor_sag: f64,
     /// Inner depth (rim above the inner bottom), m.
     pub depth: f64,
     /// Wall thickness, m.
@@ -57,6 +60,7 @@ impl Default for BowlRaw {
         BowlRaw {
             diameter: 0.15,
             floor_diameter: 0.11,
+            floor_sag: 0.003,
             depth: 0.06,
             wall: 0.005,
             pose: [-0.49, -0.13, 0.05, 0.0],
@@ -222,6 +226,9 @@ pub struct BowlConfig {
     pub rim_radius: f64,
     /// Inner floor radius, m.
     pub floor_radius: f64,
+    /// The floor's centre below its edge, m (the floor is a shallow cone; see
+    /// [`BowlConfig::floor_z`]).
+    pub floor_sag: f64,
     /// Inner depth, m.
     pub depth: f64,
     /// Wall thickness, m.
@@ -231,6 +238,12 @@ pub struct BowlConfig {
 }
 
 impl BowlConfig {
+    /// Height of the floor `r` (m) from the centre, relative to its edge (the bowl frame's
+    /// z = 0): `-floor_sag` at the centre, rising linearly to 0 at `floor_radius`.
+    pub fn floor_z(&self, r: f64) -> f64 {
+        -self.floor_sag * (1.0 - r / self.floor_radius).clamp(0.0, 1.0)
+    }
+
     /// Inner radius at height `z` above the inner bottom (linear flare).
     pub fn radius_at(&self, z: f64) -> f64 {
         let s = (z / self.depth).clamp(0.0, 1.0);
@@ -330,6 +343,7 @@ fn bowl(b: &BowlRaw) -> Result<BowlConfig, FieldError> {
     let diameter = in_range("bowl.diameter", b.diameter, 0.05, 0.40)?;
     let floor = in_range("bowl.floor_diameter", b.floor_diameter, 0.02, diameter)?;
     let depth = in_range("bowl.depth", b.depth, 0.01, 0.20)?;
+    let floor_sag = in_range("bowl.floor_sag", b.floor_sag, 0.0, 0.01)?;
     let wall = in_range("bowl.wall", b.wall, 0.002, 0.03)?;
     for (i, (v, lim)) in b.pose.iter().zip([2.0, 2.0, 2.0, 2.0 * PI]).enumerate() {
         in_range(&format!("bowl.pose[{i}]"), *v, -lim, lim)?;
@@ -337,6 +351,7 @@ fn bowl(b: &BowlRaw) -> Result<BowlConfig, FieldError> {
     Ok(BowlConfig {
         rim_radius: diameter / 2.0,
         floor_radius: floor / 2.0,
+        floor_sag,
         depth,
         wall,
         pose: b.pose,

@@ -222,9 +222,6 @@ pub struct PhysicsRaw {
     pub dt: f64,
     /// Solver iterations per step.
     pub solver_iterations: i64,
-    /// How much lower the bowl floor's centre is than its edge, m (a real bowl's bottom is
-    /// curved, so loose food gathers in the middle; 0 = a flat floor).
-    pub floor_sag: f64,
 }
 
 impl Default for PhysicsRaw {
@@ -232,7 +229,6 @@ impl Default for PhysicsRaw {
         PhysicsRaw {
             dt: 0.002,
             solver_iterations: 4,
-            floor_sag: 0.003,
         }
     }
 }
@@ -294,8 +290,6 @@ pub struct WorldConfig {
     pub dt: f64,
     /// Solver iterations.
     pub solver_iterations: usize,
-    /// The bowl floor's sag (centre below edge), m.
-    pub floor_sag: f64,
     /// Cleared threshold (fraction of the initial food).
     pub cleared_fraction: f64,
     /// Lift height above the rim, m.
@@ -434,7 +428,6 @@ impl WorldFile {
                 1,
                 32,
             )? as usize,
-            floor_sag: in_range("physics.floor_sag", self.physics.floor_sag, 0.0, 0.01)?,
             cleared_fraction: in_range(
                 "measure.cleared_fraction",
                 self.measure.cleared_fraction,

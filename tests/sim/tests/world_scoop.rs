@@ -145,7 +145,7 @@ fn the_floor_is_curved_by_its_sag_and_the_food_rests_on_it() {
         let mut cfg = WorldConfig::default();
         cfg.food.kind = FoodKind::Cereal;
         cfg.food.depth = 0.02;
-        cfg.floor_sag = sag;
+        cfg.bowl.floor_sag = sag;
         let mut w = BowlWorld::new(&cfg).unwrap();
         w.settle(500);
         assert_conserved(&w.tally());
@@ -202,9 +202,9 @@ fn fruit_lifted_by_slides_to(wall_x: f64, tip_up_x: f64) -> usize {
 
 #[test]
 fn a_wall_guided_slide_must_reach_near_the_floors_edge_to_lift_fruit_off_the_wall() {
-    // The floor's edge is 55 mm out: 4 mm short gets under the chunk, 6 mm short does not
-    // (where the demonstrations' fitted median would end with its slide keyframe 2 mm
-    // further in).
+    // The floor's edge is 55 mm out: 4 mm short gets under the chunk (6 of 8), 6 mm short
+    // mostly does not (2 of 8; 0 with the tip lip the spoon had until stop 26), where the
+    // demonstrations' fitted median would end with its slide keyframe 2 mm further in.
     let near = fruit_lifted_by_slides_to(0.051, 0.053);
     let short = fruit_lifted_by_slides_to(0.049, 0.049);
     println!("fruit lifted of 8: slide to 51 mm {near}, to 49 mm {short}");

@@ -1,5 +1,5 @@
-//! Tofu chunks: pressing one hard against the wall breaks it; a gentle wall-guided scoop does
-//! not, and lifts it.
+//! Tofu chunks: pressing one into the floor breaks it; a gentle wall-guided scoop does not,
+//! and lifts it.
 
 use lava_config::{FoodKind, WorldConfig};
 use lava_sim::scene::script::{Key, TipScript};
@@ -17,23 +17,24 @@ fn one_chunk() -> BowlWorld {
 }
 
 #[test]
-fn pressing_a_tofu_chunk_hard_against_the_wall_breaks_it() {
+fn pressing_a_tofu_chunk_into_the_floor_breaks_it() {
     let mut w = one_chunk();
-    let r = w.config().bowl.floor_radius;
-    // The dish held upright, its back plate pushing +x through the chunk into the wall.
+    // The dish, level, landing on the 25 mm chunk and pressing it down to 15 mm (the spoon
+    // landing on a chunk: what `lava_vision`'s landing rule avoids). The dish held upright and
+    // pushed through the chunk into the wall peaks at 1 to 1.6 N without the tip lip the
+    // spoon had until stop 26 (the chunk's cells slip up the wall), under the 4 N threshold.
     let key = |t, x, z| Key {
         t,
         p: [x, 0.0, z],
-        heading: std::f64::consts::PI,
-        tilt: std::f64::consts::FRAC_PI_2,
+        heading: 0.0,
+        tilt: 0.0,
         roll: 0.0,
     };
     let press = TipScript {
         keys: vec![
-            key(0.0, -0.01, 0.04),
-            key(0.4, -0.01, 0.008),
-            key(1.2, r + 0.02, 0.008),
-            key(1.6, r + 0.02, 0.008),
+            key(0.0, 0.045, 0.05),
+            key(0.5, 0.045, 0.015),
+            key(0.8, 0.045, 0.015),
         ],
     };
     press.play(&mut w, 0.1);
@@ -135,17 +136,13 @@ fn broken_by_strokes(r: f64, slide_z: f64, wall_x: f64, seeds: u64) -> usize {
 #[test]
 fn a_wall_guided_slide_low_over_the_floor_gets_under_tofu_without_breaking_it() {
     // The demonstrations' slide, 4 mm above the floor, to 2 mm short of the floor's edge
-    // (the fitted median ends about 2 mm shorter still); before, 6 mm above it, which pushed
-    // the chunk into the wall and broke it more often than not.
-    let (mut low, mut high) = (0, 0);
+    // (the fitted median ends about 2 mm shorter still). With the 4 mm tip lip the spoon had
+    // until stop 26 these strokes broke 6 of the 24 chunks (14 with the slide at 6 mm): the
+    // lip's face pressed the chunk into the wall; the bare plate breaks none at either height.
+    let mut broken = 0;
     for r in [0.025, 0.035, 0.045] {
-        low += broken_by_strokes(r, 0.004, 0.053, 8);
-        high += broken_by_strokes(r, 0.006, 0.053, 8);
+        broken += broken_by_strokes(r, 0.004, 0.053, 8);
     }
-    println!("broken of 24: slide at 4 mm {low}, at 6 mm {high}");
-    assert!(low <= 6, "{low} of 24 chunks broke under the low slide");
-    assert!(
-        low < high,
-        "low slide {low} broke no fewer than the high one {high}"
-    );
+    println!("broken of 24: {broken}");
+    assert!(broken <= 1, "{broken} of 24 chunks broke under the slide");
 }

@@ -3,7 +3,7 @@
 //! bowl is clear. The choices and the paper's words behind them are in [`crate::policy`].
 //!
 //! Owns [`Region`], [`Action`], [`Decision`], [`PolicyParams`], [`region_of`], [`decide_wide`],
-//! [`decide_deep`], [`decide_deep_tail`] and [`vary_stuck`]. Invariants: pure functions of
+//! [`decide_deep`] and [`vary_stuck`]. Invariants: pure functions of
 //! their inputs; every parameter of an action is finite and inside the planner's domain (delta
 //! on the floor, a positive push that ends near the centre, a depth in the bowl); angles are in
 //! `(-pi, pi]`.
@@ -130,9 +130,6 @@ pub struct PolicyParams {
     pub touchdown_behind: f32,
     /// Wide food: the bowl is clear only when at least this share of its floor shows.
     pub clear_floor_visible: f32,
-    /// Deep food at the shallowest direct scoop: scooped against the wall once at least this
-    /// share of the floor shows.
-    pub tail_floor_visible: f32,
     /// Deep food: when LAVA's direct scoops go deeper than h.
     pub dig: DigParams,
 }
@@ -156,7 +153,6 @@ impl PolicyParams {
             dish_length: 0.05,
             touchdown_behind: 0.015,
             clear_floor_visible: p.clear_floor_visible as f32,
-            tail_floor_visible: p.tail_floor_visible as f32,
             dig: DigParams {
                 window: p.dig_window as usize,
                 min_drop: p.dig_min_drop as f32,
@@ -483,36 +479,6 @@ pub fn decide_deep(
         why,
         turn_bowl: None,
     })
-}
-
-/// Why a deep bowl's last layer is scooped against the wall.
-pub const DEEP_TAIL: &str = "deep food at the floor: pushed to the wall and scooped there";
-
-/// The last layer of deep food, when the direct scoop is at its shallowest: a wall-guided
-/// scoop through what hides the floor (the region no network explains, else the largest found
-/// food), pushed to the wall on the far side of it from the centre. `None` (the direct scoop
-/// stays) when nothing hides the floor, or while less than `tail_floor_visible` of the floor
-/// shows: a liquid still covers it (measured on simulated water at 4 cm: the floor reads 0 %
-/// visible while the dig has the direct scoop at its shallowest; a cereal bowl's last layer
-/// starts at 35-45 %).
-pub fn decide_deep_tail(
-    scene: &Scene,
-    geometry: &BowlGeometry,
-    params: &PolicyParams,
-) -> Option<Decision> {
-    if scene
-        .floor_visible
-        .is_none_or(|v| v < params.tail_floor_visible)
-    {
-        return None;
-    }
-    let target = scene.hidden.as_ref().or_else(|| {
-        scene
-            .food
-            .iter()
-            .max_by(|a, b| a.area_px.total_cmp(&b.area_px))
-    })?;
-    Some(scoop_through(target, DEEP_TAIL, geometry, params))
 }
 
 /// Why food no network found is scooped.

@@ -59,14 +59,14 @@
 //! `policy.min_scoop_depth`), sent deeper ([`dig`]: `policy.dig_step` per stall, up to
 //! `policy.dig_max`) once h has fallen less than `policy.dig_min_drop` over
 //! `policy.dig_window` direct scoops: the scoop's one path leaves a crater in the centre that
-//! DepthNet, reading the food around it, barely sees (the paper does not say). Once the
-//! direct scoop is down to `policy.min_scoop_depth` (the last layer on the floor), the pipeline
-//! looks with TargetNet and, once `policy.tail_floor_visible` of the floor shows (a liquid
-//! still covers it), scoops against the wall instead (`decide::decide_deep_tail`): a
-//! wall-guided stroke from the centre through what hides the floor to the wall beyond it. The
-//! direct scoop's one path through the centre ends 11 mm short of the wall and lifts about one
-//! 12 mm grain of a one-layer pile; pushed against the wall the grains are lifted as a chunk
-//! is (the paper does not say; measured in the README).
+//! DepthNet, reading the food around it, barely sees (the paper does not say). The direct
+//! scoop clears the last layer on the floor too: the controller runs it the floor clearance
+//! over the bowl's curved floor, where loose food gathers, and the bare edge of the spoon gets
+//! under 12 mm grains and droplets. (Until stop 26 that layer was pushed to the wall with a
+//! wall-guided stroke instead, once the direct scoop was at its shallowest: the simulated
+//! spoon's tip lip then pushed a one-layer bed ahead of it. Without the lip, on seed 7305:
+//! cereal and yogurt cleared at every depth either way in about the same time, and water
+//! fared far better by direct scoops alone: 92/95/90 % eaten against 60/84/85 %.)
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
@@ -100,9 +100,8 @@ pub mod stuck;
 
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
-    decide_deep, decide_deep_tail, decide_wide, jelly_turn, region_of, vary_stuck, Action,
-    Decision, PolicyParams, Region, DEEP_DONE, DEEP_FLOOR_HIDDEN, DEEP_TAIL, HIDDEN_SCOOP,
-    JELLY_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
+    decide_deep, decide_wide, jelly_turn, region_of, vary_stuck, Action, Decision, PolicyParams,
+    Region, DEEP_DONE, DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
 };
 pub use dig::{DeepDig, DigParams};
 pub use geometry::CameraView;

@@ -16,12 +16,11 @@
 //! `floor_clearance`; the plate's leading edge about 1 mm over it) to 2 mm
 //! short of the floor's edge (the fitted median, its corner rounded, to about
 //! 5 mm short): low enough that the dish gets under a tofu chunk instead of
-//! pushing it into the wall. At 6 mm scripted strokes broke 14 of 24 chunks,
-//! at 4 mm 6 of 24 (`cargo test -p lava-sim --test world_tofu`); LAVA's tofu
-//! bowls broke 3 chunks against 12 (`lava-eval run --policies lava --configs
-//! tofu-4,tofu-5 --bowls 3 --seed 7305`). A slide that ends 6 mm short lifted
-//! no fruit chunk from against the wall, 4 mm short 6 of 8 (`cargo test -p
-//! lava-sim --test world_scoop`).
+//! pushing it into the wall. With the tip lip the simulated spoon had until
+//! stop 26, scripted strokes at 6 mm broke 14 of 24 chunks, at 4 mm 6 of 24;
+//! the bare plate breaks none (`cargo test -p lava-sim --test world_tofu`). A
+//! slide that ends 6 mm short lifted 2 of 8 fruit chunks from against the
+//! wall, 4 mm short 6 of 8 (`cargo test -p lava-sim --test world_scoop`).
 
 use crate::family::TrajectoryFamily;
 use crate::waypoint_path::Waypoint;

@@ -11,13 +11,16 @@
 //!   target at distance δ, then the path is rotated about the bowl z axis to
 //!   the heading `γ + π` (bowl centre → target).
 //! * Direct scoop (h): the path is shifted vertically by `h − h_demo` and
-//!   kept above the floor clearance by a soft floor (3 mm smoothing).
+//!   kept the floor clearance above the curved floor ([`BowlGeometry::floor_z`]:
+//!   lower towards the centre) by a soft floor (3 mm smoothing).
 //! * Align: see [`super::align_path`].
 
 use super::align_path::align_tip_path;
 use super::error::PlanError;
 use super::primitive::Primitive;
 use super::PlannerConfig;
+#[cfg(doc)]
+use crate::bowl::BowlGeometry;
 use crate::family::TrajectoryFamily;
 use crate::library::TrajectoryLibrary;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -110,7 +113,9 @@ pub fn primitive_tip_path(
                 .map(|p| {
                     let mut pose = p.to_isometry();
                     let z = pose.translation.z + shift;
-                    pose.translation.z = soft_floor(z, bowl.floor_clearance);
+                    let r = pose.translation.x.hypot(pose.translation.y);
+                    let floor = bowl.floor_clearance + bowl.floor_z(r);
+                    pose.translation.z = soft_floor(z, floor);
                     pose
                 })
                 .collect();

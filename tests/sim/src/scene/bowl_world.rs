@@ -73,7 +73,7 @@ impl BowlWorld {
             &mut physics,
             &cfg.bowl,
             bowl_pose(&cfg.bowl, offset),
-            cfg.floor_sag,
+            cfg.bowl.floor_sag,
         );
         let spawned = food::spawn(&mut physics, &bowl, &cfg.food)?;
         // The spoon starts well above the bowl, tip down.

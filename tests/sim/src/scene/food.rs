@@ -15,8 +15,9 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{
-    ColliderBuilder, FixedJointBuilder, Group, ImpulseJointHandle, InteractionGroups,
-    InteractionTestMode, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, Vector,
+    CoefficientCombineRule, ColliderBuilder, FixedJointBuilder, Group, ImpulseJointHandle,
+    InteractionGroups, InteractionTestMode, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    Vector,
 };
 
 /// The shape of one food body, for rendering (in the body's frame).
@@ -155,6 +156,15 @@ impl Spawner<'_> {
             collider
                 .density(m.density)
                 .friction(m.friction)
+                // rapier averages two colliders' friction by default: a frictionless droplet
+                // had 0.25 against the bowl and 0.2 against the spoon, and a bed of them never
+                // flowed back into a scoop's crater or down the curved floor. Frictionless
+                // food takes the smaller coefficient, 0, against everything.
+                .friction_combine_rule(if m.friction == 0.0 {
+                    CoefficientCombineRule::Min
+                } else {
+                    CoefficientCombineRule::Average
+                })
                 .restitution(0.0),
         );
         if let Some(rb) = self.world.bodies.get_mut(handle) {

@@ -3,8 +3,9 @@
 //! Owns [`Spoon`]. Invariants: the body's frame is the tip frame (`flange * (0, 0, length)`),
 //! z along the spoon towards the tip, the dish's open side facing +x; the dish spans
 //! `[-dish_length, 0]` along z and `[-dish_width / 2, dish_width / 2]` along y, its plate lies
-//! just below x = 0 and its rims rise to x = `dish_rim`; the handle runs from the dish back to
-//! the flange. The pose is only ever changed through [`Spoon::pose_next`] (a kinematic target,
+//! just below x = 0 and its back and side rims rise to x = `dish_rim`; the tip is the plate's
+//! bare edge; the handle runs from the dish back to the flange. The pose is only ever changed
+//! through [`Spoon::pose_next`] (a kinematic target,
 //! so the solver sees the spoon's velocity) or [`Spoon::teleport`].
 //!
 //! Only the dish collides with food; the handle is drawn (it is in [`Spoon::boxes`]) but has
@@ -13,6 +14,16 @@
 //! cells, and the stroke's lift then carries the chunk out of the bowl on the handle (25 % of
 //! a tofu-4 bowl spilled that way, seed 20261224). A spoon's handle does no such thing; what it
 //! does do (nudge a chunk behind the dish) is left out rather than modelled wrongly.
+//!
+//! Nothing rises from the tip. Until stop 26 a 4 mm lip did, "so that food slides in when the
+//! tip leads"; it did the opposite to anything smaller than it: with the tip 4 mm over the
+//! floor its face rose to 8 mm and met a 12 mm droplet or grain above its centre, and a stroke
+//! pushed a one-layer bed ahead of it (water-2cm, seed 7305: 4 to 7 droplets ahead of the tip
+//! and 10 to 12 flowing past its sides, none on the dish); the bare plate's edge, 4 mm up,
+//! meets them 2 mm below it and they ride on (`world_water`: 11 droplets lifted against 3).
+//! The lip was also what pressed tofu into the wall hard enough to break it (`world_tofu`:
+//! scripted strokes broke 6 of 24 chunks with it, none without); fruit is lifted off the wall
+//! as well without it (6 of 8, `world_scoop`).
 
 use crate::scene::convert::to_pose;
 use lava_config::world::SpoonConfig;
@@ -55,10 +66,8 @@ impl Spoon {
                 [-PLATE / 2.0, 0.0, -l / 2.0],
                 [PLATE / 2.0, w / 2.0, l / 2.0],
             ),
-            // Back rim (towards the flange).
+            // Back rim (towards the flange); the tip has none (see the module doc).
             ([rim / 2.0, 0.0, -l], [rim / 2.0, w / 2.0, 0.0015]),
-            // Low tip lip, so that food slides in when the tip leads.
-            ([rim / 6.0, 0.0, -0.0015], [rim / 6.0, w / 2.0, 0.0015]),
         ];
         for side in [-1.0, 1.0] {
             boxes.push((
