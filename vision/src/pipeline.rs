@@ -12,10 +12,10 @@
 
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
-    build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, jelly_turn, vary_stuck,
-    Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, LavaLow, LavaLowParams,
-    Observation, ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams,
-    StuckChunks, JELLY_SCOOP,
+    build_scene, build_scene_in, called_deep_bowl, decide_deep, decide_fts, decide_wide,
+    food_is_deep, jelly_turn, vary_stuck, Action, BowlEstimate, BowlGeometry, CameraView, Decision,
+    DeepDig, LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind, PolicyParams, Scene,
+    SceneError, SceneParams, StuckChunks, JELLY_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -166,6 +166,8 @@ pub struct Pipeline {
     dig: DeepDig,
     /// Where chunks stayed through LAVA's scoops this bowl.
     stuck: StuckChunks,
+    /// ScoopNet called this bowl deep with at least `decide::DEEP_BOWL_P`.
+    deep_bowl: bool,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -203,6 +205,7 @@ impl Pipeline {
             last_was_jelly: false,
             dig: DeepDig::new(params.dig),
             stuck: StuckChunks::new(),
+            deep_bowl: false,
         }
     }
 
@@ -294,6 +297,7 @@ impl Pipeline {
         self.dig.new_bowl();
         self.stuck.new_bowl();
         self.lava_low.new_bowl();
+        self.deep_bowl = false;
     }
 
     /// The controller refused the last command (its plan broke a limit: for some headings
@@ -361,7 +365,7 @@ impl Pipeline {
             (decide_fts(), None)
         } else if self.kind == PolicyKind::LavaLow {
             (self.lava_low.decide(scoop.deep, &self.policy), None)
-        } else if scoop.deep {
+        } else if self.deep_food(&scoop, scene.as_ref()) {
             let t = Instant::now();
             let depth = self.nets.depthnet.estimate(&image)?;
             times.depthnet_ms = ms(t);
@@ -449,6 +453,13 @@ impl Pipeline {
             times,
             pick,
         })
+    }
+
+    /// Whether LAVA treats this frame's food as deep ([`food_is_deep`]), remembering a
+    /// confident deep call for the rest of the bowl.
+    fn deep_food(&mut self, scoop: &ScoopDecision, scene: Option<&Scene>) -> bool {
+        self.deep_bowl |= called_deep_bowl(scoop.p_deep, scoop.deep);
+        food_is_deep(scoop.deep, self.deep_bowl, scene.map(|s| s.food.len()))
     }
 
     /// [`Self::look_at_bowl`] unless this frame's `scene` is already there (then as it was).

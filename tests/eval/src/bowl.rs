@@ -202,6 +202,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                             t = rig.time_s(),
                             action = ?o.decision.action,
                             why = o.decision.why,
+                            p_deep = o.scoop.p_deep,
                             level = rig.world.food_level(),
                             floor_visible = ?o.scene.as_ref().and_then(|s| s.floor_visible),
                             "decision"

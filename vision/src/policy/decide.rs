@@ -3,7 +3,7 @@
 //! bowl is clear. The choices and the paper's words behind them are in [`crate::policy`].
 //!
 //! Owns [`Region`], [`Action`], [`Decision`], [`PolicyParams`], [`region_of`], [`decide_wide`],
-//! [`decide_deep`] and [`vary_stuck`]. Invariants: pure functions of
+//! [`decide_deep`], [`food_is_deep`] and [`vary_stuck`]. Invariants: pure functions of
 //! their inputs; every parameter of an action is finite and inside the planner's domain (delta
 //! on the floor, a positive push that ends near the centre, a depth in the bowl); angles are in
 //! `(-pi, pi]`.
@@ -428,6 +428,26 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
         why: "no food instance in the bowl",
         turn_bowl: None,
     }
+}
+
+/// ScoopNet's probability of deep at which LAVA takes the bowl for deep food for the rest of
+/// it ([`food_is_deep`]). ScoopNet's call flickers on a filled bowl (water-5.5cm, seed 7305:
+/// p_deep 0.09 to 0.45 on 6 of 44 frames at 4.8 to 5.4 cm, between frames at 0.6 to 1.0), and
+/// the wide branch pushed the water no network names to the wall, over the rim: 3.5 % of the
+/// bowl spilled in those strokes.
+pub const DEEP_BOWL_P: f32 = 0.9;
+
+/// Whether ScoopNet's call (`p_deep`, its `deep` verdict) marks the bowl as deep food.
+pub fn called_deep_bowl(p_deep: f32, deep: bool) -> bool {
+    deep && p_deep >= DEEP_BOWL_P
+}
+
+/// Whether LAVA takes this frame's food for deep: ScoopNet says so (`deep`), or the bowl was
+/// called deep ([`called_deep_bowl`]) and TargetNet finds no food instance (`instances`; `None`:
+/// not looked at) in this frame: no chunk or jelly region to scoop by the wide primitive. A
+/// bowl of chunks (tofu in soup) stays wide while they are seen.
+pub fn food_is_deep(deep: bool, deep_bowl: bool, instances: Option<usize>) -> bool {
+    deep || (deep_bowl && instances == Some(0))
 }
 
 /// Why a deep bowl is done.

@@ -66,7 +66,10 @@
 //! wall-guided stroke instead, once the direct scoop was at its shallowest: the simulated
 //! spoon's tip lip then pushed a one-layer bed ahead of it. Without the lip, on seed 7305:
 //! cereal and yogurt cleared at every depth either way in about the same time, and water
-//! fared far better by direct scoops alone: 92/95/90 % eaten against 60/84/85 %.)
+//! fared far better by direct scoops alone: 92/95/90 % eaten against 60/84/85 %.) Once ScoopNet
+//! has called a bowl deep with `decide::DEEP_BOWL_P`, a frame it calls wide in which TargetNet
+//! finds no food instance is still deep food (`decide::food_is_deep`; its call flickers on
+//! filled bowls, and the wide branch pushed water it could not name over the rim).
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
@@ -100,8 +103,9 @@ pub mod stuck;
 
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
-    decide_deep, decide_wide, jelly_turn, region_of, vary_stuck, Action, Decision, PolicyParams,
-    Region, DEEP_DONE, DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
+    called_deep_bowl, decide_deep, decide_wide, food_is_deep, jelly_turn, region_of, vary_stuck,
+    Action, Decision, PolicyParams, Region, DEEP_BOWL_P, DEEP_DONE, DEEP_FLOOR_HIDDEN,
+    HIDDEN_SCOOP, JELLY_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
 };
 pub use dig::{DeepDig, DigParams};
 pub use geometry::CameraView;
