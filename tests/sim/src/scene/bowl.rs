@@ -1,11 +1,12 @@
 //! The bowl and the table as fixed colliders, and the bowl's inner volume for measurements.
 //!
 //! Owns [`BowlBody`]. Invariants: the bowl's floor is a shallow cone of `SEGMENTS` slabs, its
-//! centre the workcell's `[bowl] floor_sag` below its edge (a real bowl's curved bottom: loose food left at
-//! the edge of the floor rolls back to the middle), over a flat disc at the cone's lowest point,
-//! plus a ring of `SEGMENTS` slabs tilted outward along the wall's flare, each at least
-//! `bowl.wall` thick so that food cannot tunnel through it in one step; the table is a large slab whose top is the bowl's
-//! outer bottom.
+//! centre the workcell's `[bowl] floor_sag` below its edge (a real bowl's curved bottom: loose
+//! food left at the edge of the floor rolls back to the middle; `BowlConfig::floor_z`, the
+//! same cone the controller plans the direct scoop over), over a flat disc at the cone's
+//! lowest point, plus a ring of `SEGMENTS` slabs tilted outward along the wall's flare, each at
+//! least `bowl.wall` thick so that food cannot tunnel through it in one step; the table is a
+//! large slab whose top is the bowl's outer bottom.
 
 use crate::scene::convert::to_pose;
 use lava_config::world::BowlConfig;
