@@ -21,8 +21,8 @@ fn pressing_a_tofu_chunk_into_the_floor_breaks_it() {
     let mut w = one_chunk();
     // The dish, level, landing on the 25 mm chunk and pressing it down to 15 mm (the spoon
     // landing on a chunk: what `lava_vision`'s landing rule avoids). The dish held upright and
-    // pushed through the chunk into the wall peaks at 1 to 1.6 N without the tip lip the
-    // spoon had until stop 26 (the chunk's cells slip up the wall), under the 4 N threshold.
+    // pushed through the chunk into the wall no longer breaks it without the tip lip the
+    // spoon had until stop 26: the chunk's cells slip up the wall.
     let key = |t, x, z| Key {
         t,
         p: [x, 0.0, z],

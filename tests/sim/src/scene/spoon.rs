@@ -18,9 +18,9 @@
 //! Nothing rises from the tip. Until stop 26 a 4 mm lip did, "so that food slides in when the
 //! tip leads"; it did the opposite to anything smaller than it: with the tip 4 mm over the
 //! floor its face rose to 8 mm and met a 12 mm droplet or grain above its centre, and a stroke
-//! pushed a one-layer bed ahead of it (water-2cm, seed 7305: 4 to 7 droplets ahead of the tip
-//! and 10 to 12 flowing past its sides, none on the dish); the bare plate's edge, 4 mm up,
-//! meets them 2 mm below it and they ride on (`world_water`: 11 droplets lifted against 3).
+//! pushed a one-layer bed ahead of it and past the dish's sides; the bare plate's edge, 4 mm
+//! up, meets them 2 mm below it and they ride on (`cargo test -p lava-sim --test world_water`:
+//! 11 droplets of one layer lifted against 3).
 //! The lip was also what pressed tofu into the wall hard enough to break it (`world_tofu`:
 //! scripted strokes broke 6 of 24 chunks with it, none without); fruit is lifted off the wall
 //! as well without it (6 of 8, `world_scoop`).
