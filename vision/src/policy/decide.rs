@@ -432,8 +432,9 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
 
 /// ScoopNet's probability of deep at which LAVA takes the bowl for deep food for the rest of
 /// it ([`food_is_deep`]). ScoopNet's call flickers on a filled bowl (water-5.5cm, seed 7305:
-/// p_deep 0.09 to 0.45 on 6 of 44 frames at 4.8 to 5.4 cm, between frames at 0.6 to 1.0), and
-/// the wide branch pushed the water no network names to the wall, over the rim: 3.5 % of the
+/// p_deep 0.09 to 0.45 on 6 of 44 frames at 4.8 to 5.4 cm, between frames at 0.6 to 1.0, as
+/// logged by `RUST_LOG=lava_eval=debug lava-eval run --policies lava --configs water-5.5cm
+/// --bowls 1 --seed 7305` before this rule), and the wide branch pushed the water no network names to the wall, over the rim: 3.5 % of the
 /// bowl spilled in those strokes.
 pub const DEEP_BOWL_P: f32 = 0.9;
 
