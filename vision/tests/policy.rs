@@ -238,6 +238,29 @@ fn a_low_deep_level_over_a_hidden_floor_is_scooped_at_the_shallowest_depth_not_d
 }
 
 #[test]
+fn a_bowl_filled_near_its_rim_is_scooped_higher_by_what_its_freeboard_lacks() {
+    let r = rig();
+    let rim = r.geometry.depth;
+    let freeboard = r.params.rim_freeboard;
+    assert!(freeboard > 0.004, "the shipped freeboard is {freeboard}");
+    let depth = |h: f32| match decide_deep(h, None, 0.0, &r.geometry, &r.params)
+        .unwrap()
+        .action
+    {
+        Action::DirectScoop { depth } => depth,
+        other => panic!("a {h} m level gave {other:?}"),
+    };
+    // At the freeboard or below it: the food's depth.
+    let h = rim - freeboard;
+    assert!((depth(h) - h).abs() < 1e-6, "{} at {h}", depth(h));
+    // 4 mm closer to the rim: 4 mm higher.
+    let h = rim - freeboard + 0.004;
+    assert!((depth(h) - (h + 0.004)).abs() < 1e-6, "{} at {h}", depth(h));
+    // Never above the rim.
+    assert!(depth(rim) <= rim);
+}
+
+#[test]
 fn a_dig_sends_the_direct_scoop_deeper_than_h_but_never_under_the_shallowest_depth() {
     let r = rig();
     let depth_of = |h: f32, dig: f32| match decide_deep(h, None, dig, &r.geometry, &r.params)

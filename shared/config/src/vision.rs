@@ -175,6 +175,9 @@ pub struct PolicyRaw {
     pub dig_step: f64,
     /// Deep food: the deepest dig below h, m.
     pub dig_max: f64,
+    /// Deep food: a direct scoop in a bowl filled to within this of its rim runs the
+    /// difference higher (a shallower bite), m; 0: never.
+    pub rim_freeboard: f64,
 }
 
 impl Default for PolicyRaw {
@@ -197,6 +200,7 @@ impl Default for PolicyRaw {
             dig_min_drop: 0.002,
             dig_step: 0.005,
             dig_max: 0.03,
+            rim_freeboard: 0.015,
         }
     }
 }
@@ -255,6 +259,8 @@ pub struct PolicyParams {
     pub dig_step: f64,
     /// Deep food: the deepest dig, m.
     pub dig_max: f64,
+    /// Deep food: the fill's distance below the rim under which direct scoops run higher, m.
+    pub rim_freeboard: f64,
 }
 
 impl Default for PolicyParams {
@@ -427,6 +433,7 @@ impl PolicyRaw {
             dig_min_drop: in_range("policy.dig_min_drop", self.dig_min_drop, 0.0, 0.05)?,
             dig_step: in_range("policy.dig_step", self.dig_step, 0.0, 0.05)?,
             dig_max: in_range("policy.dig_max", self.dig_max, 0.0, 0.06)?,
+            rim_freeboard: in_range("policy.rim_freeboard", self.rim_freeboard, 0.0, 0.03)?,
         })
     }
 }

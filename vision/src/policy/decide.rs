@@ -132,6 +132,9 @@ pub struct PolicyParams {
     pub clear_floor_visible: f32,
     /// Deep food: when LAVA's direct scoops go deeper than h.
     pub dig: DigParams,
+    /// Deep food: a fill closer than this to the rim scoops the difference higher, m
+    /// ([`decide_deep`]).
+    pub rim_freeboard: f32,
 }
 
 impl PolicyParams {
@@ -159,6 +162,7 @@ impl PolicyParams {
                 step: p.dig_step as f32,
                 max: p.dig_max as f32,
             },
+            rim_freeboard: p.rim_freeboard as f32,
         }
     }
 }
@@ -487,7 +491,8 @@ pub fn decide_deep(
         )
     } else {
         let dig = if dig.is_finite() { dig.max(0.0) } else { 0.0 };
-        let depth = (h - dig).clamp(params.min_scoop_depth, geometry.depth);
+        let depth = (h - dig + rim_raise(h, geometry, params))
+            .clamp(params.min_scoop_depth, geometry.depth);
         (
             Action::DirectScoop { depth },
             "direct scoop at the food's depth",
@@ -500,6 +505,19 @@ pub fn decide_deep(
         why,
         turn_bowl: None,
     })
+}
+
+/// How much higher (m) than the food's depth `h` a direct scoop runs in a bowl filled to
+/// within `rim_freeboard` of its rim: the difference, so that the first bites of a full bowl
+/// are smaller. A full dish's heap fell off it on the carry out of the bowl (4 yogurt grains
+/// on the first bite of seed 20261226's yogurt-5.5cm, 0.9 %), and the stroke's rise along the
+/// far wall pushed a grain at a time over a rim 5 mm above the surface. On a fresh seed
+/// (`lava-eval run --policies lava --configs cereal-5.5cm,water-5.5cm,yogurt-5.5cm --bowls 3
+/// --seed 20261230`) without the raise / with 15 mm: 6 / 9 successes of 9 (the rest partial
+/// on spillage: water 1.33 / 0.55 % spilled on average, cereal 0.94 / 0.39 %, yogurt 0.62 /
+/// 0.62 %), in 5 % more time for cereal and yogurt and 3 % less for water.
+pub fn rim_raise(h: f32, geometry: &BowlGeometry, params: &PolicyParams) -> f32 {
+    (params.rim_freeboard - (geometry.depth - h)).max(0.0)
 }
 
 /// Why food no network found is scooped.

@@ -59,7 +59,10 @@
 //! `policy.min_scoop_depth`), sent deeper ([`dig`]: `policy.dig_step` per stall, up to
 //! `policy.dig_max`) once h has fallen less than `policy.dig_min_drop` over
 //! `policy.dig_window` direct scoops: the scoop's one path leaves a crater in the centre that
-//! DepthNet, reading the food around it, barely sees (the paper does not say). The direct
+//! DepthNet, reading the food around it, barely sees (the paper does not say). In a bowl
+//! filled to within `policy.rim_freeboard` of its rim the scoop runs the difference higher
+//! (`decide::rim_raise`): a full dish's heap fell off on the carry out of the bowl and the
+//! stroke's rise along the far wall pushed food over the rim (the paper does not say). The direct
 //! scoop clears the last layer on the floor too: the controller runs it the floor clearance
 //! over the bowl's curved floor, where loose food gathers, and the bare edge of the spoon gets
 //! under 12 mm grains and droplets. (Until stop 26 that layer was pushed to the wall with a
