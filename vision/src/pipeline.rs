@@ -459,7 +459,12 @@ impl Pipeline {
     /// confident deep call for the rest of the bowl.
     fn deep_food(&mut self, scoop: &ScoopDecision, scene: Option<&Scene>) -> bool {
         self.deep_bowl |= called_deep_bowl(scoop.p_deep, scoop.deep);
-        food_is_deep(scoop.deep, self.deep_bowl, scene.map(|s| s.food.len()))
+        food_is_deep(
+            scoop.deep,
+            self.deep_bowl,
+            scene.map(|s| s.food.len()),
+            scene.and_then(|s| s.floor_visible),
+        )
     }
 
     /// [`Self::look_at_bowl`] unless this frame's `scene` is already there (then as it was).
