@@ -13,9 +13,9 @@
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
     build_scene, build_scene_in, called_deep_bowl, decide_deep, decide_fts, decide_wide,
-    food_is_deep, jelly_turn, vary_stuck, Action, BowlEstimate, BowlGeometry, CameraView, Decision,
-    DeepDig, LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind, PolicyParams, Scene,
-    SceneError, SceneParams, StuckChunks, JELLY_SCOOP,
+    food_is_deep, holds_bed, jelly_turn, vary_stuck, Action, BowlEstimate, BowlGeometry,
+    CameraView, Decision, DeepDig, LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind,
+    PolicyParams, Scene, SceneError, SceneParams, StuckChunks, JELLY_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -456,15 +456,12 @@ impl Pipeline {
     }
 
     /// Whether LAVA treats this frame's food as deep ([`food_is_deep`]), remembering a
-    /// confident deep call for the rest of the bowl.
+    /// confident deep call or a bed ([`holds_bed`]) for the rest of the bowl.
     fn deep_food(&mut self, scoop: &ScoopDecision, scene: Option<&Scene>) -> bool {
-        self.deep_bowl |= called_deep_bowl(scoop.p_deep, scoop.deep);
-        food_is_deep(
-            scoop.deep,
-            self.deep_bowl,
-            scene.map(|s| s.food.len()),
-            scene.and_then(|s| s.floor_visible),
-        )
+        let instances = scene.map(|s| s.food.len());
+        self.deep_bowl |= called_deep_bowl(scoop.p_deep, scoop.deep)
+            || holds_bed(instances, scene.and_then(|s| s.floor_visible));
+        food_is_deep(scoop.deep, self.deep_bowl, instances)
     }
 
     /// [`Self::look_at_bowl`] unless this frame's `scene` is already there (then as it was).

@@ -572,31 +572,32 @@ fn an_r1_stroke_whose_dish_would_land_on_a_centre_chunk_waits_for_it() {
 
 #[test]
 fn a_bowl_called_deep_stays_deep_while_no_food_instance_shows() {
-    use lava_vision::policy::{called_deep_bowl, food_is_deep, BED_FLOOR_VISIBLE, DEEP_BOWL_P};
+    use lava_vision::policy::{called_deep_bowl, food_is_deep, DEEP_BOWL_P};
     // Only a confident deep call marks the bowl.
     assert!(called_deep_bowl(DEEP_BOWL_P, true));
     assert!(!called_deep_bowl(DEEP_BOWL_P - 0.05, true));
     assert!(!called_deep_bowl(0.95, false));
     // ScoopNet's own deep call is always deep.
-    assert!(food_is_deep(true, false, None, None));
+    assert!(food_is_deep(true, false, None));
     // A wide call in a bowl called deep, with nothing TargetNet names: deep food.
-    assert!(food_is_deep(false, true, Some(0), Some(0.9)));
+    assert!(food_is_deep(false, true, Some(0)));
     // ... but chunks in view (tofu in soup) are scooped by the wide primitive,
-    assert!(!food_is_deep(false, true, Some(2), Some(0.0)));
-    // and a bowl never called deep stays as ScoopNet says while its floor shows,
-    assert!(!food_is_deep(
-        false,
-        false,
-        Some(0),
-        Some(BED_FLOOR_VISIBLE + 0.1)
-    ));
-    assert!(!food_is_deep(false, true, None, None));
-    // unless food no network names hides the floor: a bed (the broth left in soup).
-    assert!(food_is_deep(
-        false,
-        false,
-        Some(0),
-        Some(BED_FLOOR_VISIBLE - 0.1)
-    ));
-    assert!(!food_is_deep(false, false, Some(1), Some(0.0)));
+    assert!(!food_is_deep(false, true, Some(2)));
+    // and a bowl never called deep stays as ScoopNet says.
+    assert!(!food_is_deep(false, false, Some(0)));
+    assert!(!food_is_deep(false, true, None));
+}
+
+#[test]
+fn food_no_network_names_that_hides_the_floor_is_a_bed() {
+    use lava_vision::policy::{holds_bed, BED_FLOOR_VISIBLE};
+    // The broth left in soup once its chunks are eaten.
+    assert!(holds_bed(Some(0), Some(0.003)));
+    assert!(holds_bed(Some(0), Some(BED_FLOOR_VISIBLE - 0.05)));
+    // Chunks TargetNet missed hide little of the floor; chunks it sees are no bed.
+    assert!(!holds_bed(Some(0), Some(BED_FLOOR_VISIBLE + 0.05)));
+    assert!(!holds_bed(Some(1), Some(0.0)));
+    // Not looked at: no bed.
+    assert!(!holds_bed(None, Some(0.0)));
+    assert!(!holds_bed(Some(0), None));
 }

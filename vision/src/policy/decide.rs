@@ -448,28 +448,31 @@ pub fn called_deep_bowl(p_deep: f32, deep: bool) -> bool {
 }
 
 /// The share of the bowl's floor TargetNet sees as bowl under which food it names no instance
-/// of is a bed (a liquid or a layer over the whole floor), not a chunk it missed: 0.5. The
-/// broth left in soup with tofu once its chunks are eaten hides all but 0.2 to 0.4 % of the
-/// floor, and ScoopNet, which saw the chunks, calls the bowl wide (p_deep under 0.001: seed
-/// 20261226, `RUST_LOG=lava_eval=debug lava-eval run --policies lava --configs soup-tofu
-/// --bowls 1 --seed 20261226`); the wide primitive's strokes through it to the wall lifted
-/// nothing in 33 strokes. A tofu chunk TargetNet missed hides a tenth of the floor at most.
-pub const BED_FLOOR_VISIBLE: f32 = 0.5;
+/// of is a bed (a liquid or a layer over the floor), not chunks it missed: 0.8. A 25 mm tofu
+/// chunk hides 7 % of the 11 cm floor. The broth left in soup with tofu once its chunks are
+/// eaten hides all but 0.2 to 0.4 % of it at first, and ScoopNet, having seen the chunks,
+/// calls the bowl wide (p_deep under 0.001: `RUST_LOG=lava_eval=debug lava-eval run
+/// --policies lava --configs soup-tofu --bowls 1 --seed 20261226`); the wide primitive's
+/// strokes through it to the wall lifted nothing in 33 strokes.
+pub const BED_FLOOR_VISIBLE: f32 = 0.8;
 
-/// Whether LAVA takes this frame's food for deep: ScoopNet says so (`deep`), or TargetNet
-/// finds no food instance (`instances`; `None`: not looked at) in this frame, no chunk or jelly
-/// region to scoop by the wide primitive, and either the bowl was called deep
-/// ([`called_deep_bowl`]) or food hides the floor (`floor_visible`, the share of it seen as
-/// bowl, under [`BED_FLOOR_VISIBLE`]). A bowl of chunks (tofu in soup) stays wide while they
+/// Whether this frame shows a bed ([`BED_FLOOR_VISIBLE`]): TargetNet names no food instance
+/// (`instances`; `None`: not looked at) and food hides the floor (`floor_visible`, the share of
+/// it seen as bowl; `None`: not looked at). A bowl that showed one is deep food for the rest
+/// of it, as one ScoopNet called deep is ([`food_is_deep`]): its last sparse layer shows
+/// more of the floor than that, and is still liquid (seed 20261226: the broth's last 10 %
+/// took 85 wall-guided strokes and no bite once the floor showed through it).
+pub fn holds_bed(instances: Option<usize>, floor_visible: Option<f32>) -> bool {
+    instances == Some(0) && floor_visible.is_some_and(|v| v < BED_FLOOR_VISIBLE)
+}
+
+/// Whether LAVA takes this frame's food for deep: ScoopNet says so (`deep`), or the bowl was
+/// called deep or showed a bed (`deep_bowl`: [`called_deep_bowl`], [`holds_bed`]) and TargetNet
+/// finds no food instance (`instances`; `None`: not looked at) in this frame: no chunk or jelly
+/// region to scoop by the wide primitive. A bowl of chunks (tofu in soup) stays wide while they
 /// are seen.
-pub fn food_is_deep(
-    deep: bool,
-    deep_bowl: bool,
-    instances: Option<usize>,
-    floor_visible: Option<f32>,
-) -> bool {
-    let bed = floor_visible.is_some_and(|v| v < BED_FLOOR_VISIBLE);
-    deep || (instances == Some(0) && (deep_bowl || bed))
+pub fn food_is_deep(deep: bool, deep_bowl: bool, instances: Option<usize>) -> bool {
+    deep || (deep_bowl && instances == Some(0))
 }
 
 /// Why a deep bowl is done.

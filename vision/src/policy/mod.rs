@@ -72,11 +72,11 @@
 //! fared far better by direct scoops alone: 92/95/90 % eaten against 60/84/85 %.) Once ScoopNet
 //! has called a bowl deep with `decide::DEEP_BOWL_P`, a frame it calls wide in which TargetNet
 //! finds no food instance is still deep food (`decide::food_is_deep`; its call flickers on
-//! filled bowls, and the wide branch pushed water it could not name over the rim). So is a
-//! frame in which TargetNet names no instance while food hides more than half the floor
-//! (`decide::BED_FLOOR_VISIBLE`): the broth left in soup once its tofu is eaten, which
-//! ScoopNet, having seen the chunks, calls wide, and which the wide primitive's strokes to the
-//! wall cannot lift.
+//! filled bowls, and the wide branch pushed water it could not name over the rim). So does a
+//! bowl once a frame in it showed a bed (`decide::holds_bed`: TargetNet names no instance
+//! while food hides more than a fifth of the floor): the broth left in soup once its tofu is
+//! eaten, which ScoopNet, having seen the chunks, calls wide, and which the wide primitive's
+//! strokes to the wall cannot lift.
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
@@ -110,8 +110,8 @@ pub mod stuck;
 
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
-    called_deep_bowl, decide_deep, decide_wide, food_is_deep, jelly_turn, region_of, vary_stuck,
-    Action, Decision, PolicyParams, Region, BED_FLOOR_VISIBLE, DEEP_BOWL_P, DEEP_DONE,
+    called_deep_bowl, decide_deep, decide_wide, food_is_deep, holds_bed, jelly_turn, region_of,
+    vary_stuck, Action, Decision, PolicyParams, Region, BED_FLOOR_VISIBLE, DEEP_BOWL_P, DEEP_DONE,
     DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
 };
 pub use dig::{DeepDig, DigParams};
