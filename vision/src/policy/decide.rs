@@ -535,7 +535,8 @@ pub fn decide_deep(
 /// (`lava-eval run --policies lava --configs cereal-5.5cm,water-5.5cm,yogurt-5.5cm --bowls 3
 /// --seed 20261230`) without the raise / with 15 mm: 6 / 9 successes of 9 (the rest partial
 /// on spillage: water 1.33 / 0.55 % spilled on average, cereal 0.94 / 0.39 %, yogurt 0.62 /
-/// 0.62 %), in 5 % more time for cereal and yogurt and 3 % less for water.
+/// 0.62 %), in 5 % more time for cereal and yogurt and 3 % less for water. Single bowls still
+/// spill past 1 % (cereal and water at 5.5 cm on seed 20261227: 1.2 %).
 pub fn rim_raise(h: f32, geometry: &BowlGeometry, params: &PolicyParams) -> f32 {
     (params.rim_freeboard - (geometry.depth - h)).max(0.0)
 }
