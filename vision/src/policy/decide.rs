@@ -451,17 +451,19 @@ pub fn called_deep_bowl(p_deep: f32, deep: bool) -> bool {
 /// of is a bed (a liquid or a layer over the floor), not chunks it missed: 0.8. A 25 mm tofu
 /// chunk hides 7 % of the 11 cm floor. The broth left in soup with tofu once its chunks are
 /// eaten hides all but 0.2 to 0.4 % of it at first, and ScoopNet, having seen the chunks,
-/// calls the bowl wide (p_deep under 0.001: `RUST_LOG=lava_eval=debug lava-eval run
-/// --policies lava --configs soup-tofu --bowls 1 --seed 20261226`); the wide primitive's
-/// strokes through it to the wall lifted nothing in 33 strokes.
+/// calls the bowl wide (p_deep under 0.001); the wide primitive's strokes through it to the
+/// wall lifted nothing in 33 strokes (before this rule, at 6e2a8e3's parent, in the first
+/// 600 s: `RUST_LOG=lava_eval=debug lava-eval run --policies lava --configs soup-tofu
+/// --bowls 1 --seed 20261226 --eval E`, E a harness file with `[budget] max_time_s = 600`).
 pub const BED_FLOOR_VISIBLE: f32 = 0.8;
 
 /// Whether this frame shows a bed ([`BED_FLOOR_VISIBLE`]): TargetNet names no food instance
 /// (`instances`; `None`: not looked at) and food hides the floor (`floor_visible`, the share of
 /// it seen as bowl; `None`: not looked at). A bowl that showed one is deep food for the rest
 /// of it, as one ScoopNet called deep is ([`food_is_deep`]): its last sparse layer shows
-/// more of the floor than that, and is still liquid (seed 20261226: the broth's last 10 %
-/// took 85 wall-guided strokes and no bite once the floor showed through it).
+/// more of the floor than that, and is still liquid (the same command at the full budget,
+/// with this threshold and no memory: the broth's last 10 % took 85 wall-guided strokes and
+/// no bite once the floor showed through it).
 pub fn holds_bed(instances: Option<usize>, floor_visible: Option<f32>) -> bool {
     instances == Some(0) && floor_visible.is_some_and(|v| v < BED_FLOOR_VISIBLE)
 }
@@ -530,8 +532,10 @@ pub fn decide_deep(
 /// How much higher (m) than the food's depth `h` a direct scoop runs in a bowl filled to
 /// within `rim_freeboard` of its rim: the difference, so that the first bites of a full bowl
 /// are smaller. A full dish's heap fell off it on the carry out of the bowl (4 yogurt grains
-/// on the first bite of seed 20261226's yogurt-5.5cm, 0.9 %), and the stroke's rise along the
-/// far wall pushed a grain at a time over a rim 5 mm above the surface. On a fresh seed
+/// on the first bite, 0.9 %), and the stroke's rise along the far wall pushed a grain at a
+/// time over a rim 5 mm above the surface (the spoon's `in_spoon` and `spilled` per 50 ticks in
+/// `RUST_LOG=lava_eval=trace lava-eval run --policies lava --configs yogurt-5.5cm --bowls 1
+/// --seed 20261226`, before this rule). On a fresh seed
 /// (`lava-eval run --policies lava --configs cereal-5.5cm,water-5.5cm,yogurt-5.5cm --bowls 3
 /// --seed 20261230`) without the raise / with 15 mm: 6 / 9 successes of 9 (the rest partial
 /// on spillage: water 1.33 / 0.55 % spilled on average, cereal 0.94 / 0.39 %, yogurt 0.62 /
