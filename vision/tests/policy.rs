@@ -14,7 +14,7 @@ use glam::{Vec2, Vec3};
 use lava_config::WorkcellConfig;
 use lava_vision::camera_pose::camera_pose;
 use lava_vision::mask::Mask;
-use lava_vision::policy::decide::{gamma_of, wrap};
+use lava_vision::policy::decide::{gamma_of, wrap, CROWDED_CENTRE};
 use lava_vision::policy::{
     build_scene, decide_deep, decide_wide, region_of, vary_stuck, Action, BowlGeometry, CameraView,
     Decision, Observation, ObservedClass, PolicyParams, Region, Scene, SceneParams, HIDDEN_SCOOP,
@@ -176,11 +176,13 @@ fn an_r3_chunk_at_the_wall_is_scooped_against_its_own_wall() {
 #[test]
 fn r1_comes_first_then_the_one_closest_to_the_wall() {
     let r = rig();
+    // No chunk in the centre: one there, with every stroke at it meeting another chunk, would
+    // go first (`in_a_plus_of_five_chunks_the_centre_one_goes_first_toward_the_scoop_wall`).
     let chunks = [
-        Vec2::new(0.0, 0.03),
-        Vec2::new(0.0, 0.0),
-        Vec2::new(0.02, -0.02),
-        Vec2::new(0.04, 0.012),
+        Vec2::new(-0.02, 0.04),
+        Vec2::new(-0.045, -0.01),
+        Vec2::new(0.022, -0.036),
+        Vec2::new(0.045, 0.012),
     ];
     let s = scene_with(&r, nominal(&r), &chunks);
     assert_eq!(s.food.len(), 4);
@@ -567,6 +569,36 @@ fn an_r1_stroke_whose_dish_would_land_on_a_centre_chunk_waits_for_it() {
     // Alone, the R1 chunk is scooped along its own heading as before.
     let alone = scene_with(&r, nominal(&r), &chunks[..1]);
     let d = decide_wide(&alone, &r.geometry, &r.params);
+    assert_eq!(d.region, Some(Region::R1), "{d:?}");
+}
+
+#[test]
+fn in_a_plus_of_five_chunks_the_centre_one_goes_first_toward_the_scoop_wall() {
+    let r = rig();
+    // Tofu with 5 chunks: the centre and four at the wall. Every stroke at an outer chunk
+    // lands its dish on the centre chunk, and the centre chunk's strokes all meet one.
+    let a = 0.039;
+    let chunks = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(a, 0.0),
+        Vec2::new(0.0, a),
+        Vec2::new(-a, 0.0),
+        Vec2::new(0.0, -a),
+    ];
+    let s = scene_with(&r, nominal(&r), &chunks);
+    assert_eq!(s.food.len(), 5);
+    let d = decide_wide(&s, &r.geometry, &r.params);
+    assert_eq!(d.why, CROWDED_CENTRE, "{d:?}");
+    assert_eq!(d.region, Some(Region::R2), "{d:?}");
+    assert!(d.target.unwrap().centroid.length() < 0.003, "{d:?}");
+    let (heading, _) = stroke(d.action);
+    assert!(
+        wrap(heading.to_angle() - r.params.scoop_heading).abs() < 1e-3,
+        "{d:?}"
+    );
+    // Without the centre chunk, the R1 chunk is scooped against its wall.
+    let s = scene_with(&r, nominal(&r), &chunks[1..]);
+    let d = decide_wide(&s, &r.geometry, &r.params);
     assert_eq!(d.region, Some(Region::R1), "{d:?}");
 }
 

@@ -298,6 +298,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                     axis_z = axis,
                     in_spoon = t.in_spoon / t.initial,
                     spilled = t.spill_fraction(),
+                    broken = t.chunks_broken,
                     tip = ?[tip.x, tip.y, tip.z],
                     "tick"
                 );

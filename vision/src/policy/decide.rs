@@ -291,6 +291,17 @@ pub fn jelly_turn(strokes: u32) -> f32 {
     wrap(k * PI / 4.0)
 }
 
+/// Why a centre chunk with no clear stroke goes first when every R1 stroke would land on a
+/// chunk. Five 25 mm tofu chunks fill the 11 cm floor as a plus (the centre and four at the
+/// wall), where no stroke is clear: the R1 chunk's stroke touches down 15 mm short of it with
+/// its dish over the centre chunk, which broke in 8 of 9 bowls (seeds 20261232 and 20261233,
+/// 3 and 6 bowls of `lava-eval run --policies lava --configs tofu-5`); the centre chunk pushed
+/// to the scoop wall carries the R1 chunk ahead of it into one bite and broke a chunk in 2 of
+/// 9 (successes 1 -> 4 of 9; 3 of the others spilled a chunk over the rim instead). Pushed
+/// along a diagonal, between two chunks at the wall, it broke 3 of 6 and spilled 4 of 6
+/// (seed 20261233).
+pub const CROWDED_CENTRE: &str = "R2 first: every R1 stroke lands on a chunk";
+
 /// The decision for wide food (chunks and jelly) in `scene`.
 ///
 /// 1. R1 first, the chunk closest to the wall (largest delta) whose stroke is clear (sweeps
@@ -299,8 +310,9 @@ pub fn jelly_turn(strokes: u32) -> f32 {
 /// 2. Then R2, the chunk nearest the centre: a wall-guided scoop along the scoop heading
 ///    (the stroke pushes it to the R1 wall, then scoops it there). While no R1 stroke is
 ///    clear, R2 goes first if its stroke is clear toward the scoop wall or, failing that,
-///    toward another wall (every 45 degrees); else R1 as in 1, preferring a stroke whose
-///    dish lands on no chunk over one that only sweeps none, then the R2 stroke.
+///    toward another wall (every 45 degrees); else R1 as in 1 whose dish lands on no chunk;
+///    else, with a chunk in the centre, that chunk toward the scoop wall ([`CROWDED_CENTRE`]);
+///    else R1 as in 1 whose stroke sweeps no chunk, then any.
 /// 3. Then R3: an align toward the centre (it becomes R2), or, for a chunk at the wall where
 ///    the spoon cannot land behind it, a wall-guided scoop against its own wall.
 /// 4. No chunk but jelly (found, or the part of the floor that does not show while too little
@@ -353,8 +365,14 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
     }
     let landing_clear = |f: &&&Food| !landing_hits_other(f, own(f), &chunks, params);
     let stroke_clear = |f: &&&Food| !stroke_hits_other(f, own(f), &chunks, params);
-    let r1_pick = r1_clear
-        .or_else(|| r1.iter().find(landing_clear))
+    let r1_landing = r1_clear.or_else(|| r1.iter().find(landing_clear));
+    // Every R1 stroke lands its dish on a chunk, and a centre chunk has no clear stroke: the
+    // centre chunk goes first, toward the scoop wall ([`CROWDED_CENTRE`]).
+    if let (None, Some(t), false) = (r1_landing, r2, r1.is_empty()) {
+        let action = wall_guided(t, scoop_dir, geometry);
+        return decision(action, t, Region::R2, CROWDED_CENTRE);
+    }
+    let r1_pick = r1_landing
         .or_else(|| r1.iter().find(stroke_clear))
         .or(r1.first());
     if let Some(t) = r1_pick {

@@ -34,7 +34,9 @@
 //! with 5 cm of dish behind that point, and a chunk under it is pressed onto the floor (in
 //! the bowl world, it breaks). While no R1 stroke is clear, a centre chunk goes first along
 //! a clear heading (the scoop heading, else every 45 degrees); in a bowl too crowded for any
-//! clear stroke, R1 goes first as before, landing clear where it can. An R1 chunk is
+//! clear stroke, R1 goes first as before, landing clear where it can; where every R1 stroke
+//! would land on a chunk, the centre chunk goes first toward the scoop wall and carries what
+//! it meets ahead of it (`decide::CROWDED_CENTRE`: tofu with 5 chunks). An R1 chunk is
 //! scooped along its own heading from the centre (delta = its centroid distance, gamma =
 //! atan2(yb - yt, xb - xt)). An R2 chunk's "pre-scooping alignment towards the wall" is the
 //! wall-guided stroke itself, made along the scoop heading: the spoon lands on the centre
