@@ -89,12 +89,14 @@ fn a_video_file_is_played_and_decided_on_with_the_pose_from_the_joints() {
         vision.log_text()
     );
     let d = &decisions[0];
-    // The chunk at (0.035, 0) is in R1, at the scoop wall.
+    // The R1 stroke at (0.035, 0) would land its dish on the chunk at (-0.01, -0.01), whose
+    // every stroke meets the other: that one goes first, pushed to the scoop wall
+    // (`decide::CROWDED_CENTRE`).
     assert_eq!(d["primitive"], "wall_guided_scoop", "{d}");
-    assert_eq!(d["region"], "R1", "{d}");
+    assert_eq!(d["region"], "R2", "{d}");
     let c = &d["target"]["centroid"];
     let (x, y) = (c[0].as_f64().unwrap(), c[1].as_f64().unwrap());
-    assert!((x - 0.035).abs() < 0.01 && y.abs() < 0.01, "{d}");
+    assert!((x + 0.01).abs() < 0.01 && (y + 0.01).abs() < 0.01, "{d}");
     // The bowl found with the pose from the joints is where it stands.
     let b = &d["bowl"];
     let off =

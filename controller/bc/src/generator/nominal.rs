@@ -2,8 +2,9 @@
 //!
 //! Owns [`nominal_waypoints`]. Invariants: strokes head along the bowl +x
 //! axis (yaw 0): the wall-guided scoop pushes toward the wall at `+x` and
-//! climbs it; the direct scoop dips to `food_depth − 2 cm` and sweeps
-//! through the food. The dish's open side faces the stroke and up
+//! climbs it; the direct scoop dips to `food_depth − 3 cm` (at least 8 mm
+//! up), sweeps through the food and lifts back over the centre
+//! ([`DIRECT_LIFT_X`]). The dish's open side faces the stroke and up
 //! (`spoon_orientation`: normal `(cos pitch, 0, sin pitch)`; pitch pi/2 is
 //! level), so the dish works nearly level, both strokes end with the tip
 //! raised a little above level (1.65 to 1.7 rad) and lift at that pitch: what
@@ -25,6 +26,19 @@
 use crate::family::TrajectoryFamily;
 use crate::waypoint_path::Waypoint;
 use nalgebra::Vector3;
+
+/// Where (bowl frame x, m) the direct scoop's lift ends: 15 mm past the centre, from the
+/// sweep's end 44 mm out. Lifted straight up at 44 mm, grains that fell off a heaped dish on
+/// the way up hit the wall and rim and bounced out of a full bowl (cereal-5.5cm, seed
+/// 20261232, bowl 2: 2 grains, 0.47 %, in the first lift; `RUST_LOG=lava_eval=trace`'s
+/// `spilled` per 50 ticks). The 5.5 cm cereal, water and yogurt bowls of that seed, 3 each:
+/// 4 -> 8 successes of 9, mean spillage cereal 1.40 -> 0 %, water 1.09 -> 0 %, yogurt 0.70 ->
+/// 0.55 %. Scored on the fresh seed 20261236 (`lava-eval run --policies lava --configs
+/// cereal-5.5cm,water-5.5cm,yogurt-5.5cm --bowls 3 --seed 20261236`): 6 -> 9 successes of 9,
+/// mean spillage cereal 1.10 -> 0 %, water 0.78 -> 0 %, yogurt 0.93 -> 0.54 %, mean time to
+/// clear within 3 %. The bowl world's own scripted direct scoop lifts over the centre too
+/// (`lava_sim::scene::TipScript::direct_scoop`, at 20 mm).
+pub const DIRECT_LIFT_X: f64 = 0.015;
 
 fn wp(x: f64, y: f64, z: f64, pitch: f64, duration: f64) -> Waypoint {
     Waypoint {
@@ -68,8 +82,9 @@ pub fn nominal_waypoints(family: TrajectoryFamily, food_depth: f64) -> Vec<Waypo
                 wp(0.040, 0.0, dip, 1.57, 1.5),
                 // tip the dish up at the end of the sweep
                 wp(0.044, 0.0, dip + 0.012, 1.65, 0.4),
-                // lift, dish up
-                wp(0.044, 0.0, 0.160, 1.65, 1.1),
+                // lift, dish up, back over the bowl's centre: what falls off the heap on
+                // the way lands in the bowl ([`DIRECT_LIFT_X`])
+                wp(DIRECT_LIFT_X, 0.0, 0.160, 1.65, 1.1),
             ]
         }
     }
