@@ -299,7 +299,8 @@ pub fn jelly_turn(strokes: u32) -> f32 {
 /// to the scoop wall carries the R1 chunk ahead of it into one bite and broke a chunk in 2 of
 /// 9 (successes 1 -> 4 of 9; 3 of the others spilled a chunk over the rim instead). Pushed
 /// along a diagonal, between two chunks at the wall, it broke 3 of 6 and spilled 4 of 6
-/// (seed 20261233).
+/// (seed 20261233). Scored on the fresh seed 20261235 (`--configs tofu-4 --bowls 7`): with
+/// / without this rule, 5 / 1 successes of 7, every other bowl one chunk broken.
 pub const CROWDED_CENTRE: &str = "R2 first: every R1 stroke lands on a chunk";
 
 /// The decision for wide food (chunks and jelly) in `scene`.
