@@ -369,7 +369,7 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
     let r1_landing = r1_clear.or_else(|| r1.iter().find(landing_clear));
     // Every R1 stroke lands its dish on a chunk, and a centre chunk has no clear stroke: the
     // centre chunk goes first, toward the scoop wall ([`CROWDED_CENTRE`]).
-    if let (None, Some(t), false) = (r1_landing, r2, r1.is_empty()) {
+    if let Some(t) = r2.filter(|_| r1_landing.is_none() && !r1.is_empty()) {
         let action = wall_guided(t, scoop_dir, geometry);
         return decision(action, t, Region::R2, CROWDED_CENTRE);
     }
