@@ -12,10 +12,11 @@
 
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
-    build_scene, build_scene_in, called_deep_bowl, decide_deep, decide_fts, decide_wide,
-    food_is_deep, holds_bed, jelly_turn, vary_stuck, Action, BowlEstimate, BowlGeometry,
+    build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, food_is_deep, jelly_sweep,
+    jelly_turn, marks_deep_bowl, shows_jelly, vary_stuck, Action, BowlEstimate, BowlGeometry,
     CameraView, Decision, DeepDig, LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind,
-    PolicyParams, Scene, SceneError, SceneParams, StuckChunks, JELLY_SCOOP,
+    PolicyParams, Scene, SceneError, SceneParams, StuckChunks, HIDDEN_SCOOP, JELLY_SCOOP,
+    JELLY_SWEEP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -168,6 +169,10 @@ pub struct Pipeline {
     stuck: StuckChunks,
     /// ScoopNet called this bowl deep with at least `decide::DEEP_BOWL_P`.
     deep_bowl: bool,
+    /// TargetNet named jelly in this bowl ([`shows_jelly`]): it never holds a bed.
+    jelly_bowl: bool,
+    /// Last strokes made through this jelly bowl once it looked clear ([`jelly_sweep`]).
+    jelly_sweeps: u32,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -206,6 +211,8 @@ impl Pipeline {
             dig: DeepDig::new(params.dig),
             stuck: StuckChunks::new(),
             deep_bowl: false,
+            jelly_bowl: false,
+            jelly_sweeps: 0,
         }
     }
 
@@ -298,6 +305,8 @@ impl Pipeline {
         self.stuck.new_bowl();
         self.lava_low.new_bowl();
         self.deep_bowl = false;
+        self.jelly_bowl = false;
+        self.jelly_sweeps = 0;
     }
 
     /// The controller refused the last command (its plan broke a limit: for some headings
@@ -392,6 +401,7 @@ impl Pipeline {
             (decision, Some(depth))
         } else {
             let t = Instant::now();
+            let policy = self.wide_policy();
             let scene = scene
                 .as_ref()
                 .ok_or(DecideError::Scene(SceneError::NoBowl))?;
@@ -399,29 +409,22 @@ impl Pipeline {
             // reported once and forgotten.
             let (decision, picked) = match self.pick {
                 Some(px) => match picked_scene(scene, &view, px, self.scene.chunk_height) {
-                    Some(only) => (decide_wide(&only, &self.geometry, &self.policy), PICK_TAKEN),
+                    Some(only) => (decide_wide(&only, &self.geometry, &policy), PICK_TAKEN),
                     None => {
                         self.pick = None;
-                        (
-                            decide_wide(scene, &self.geometry, &self.policy),
-                            PICK_NOT_FOUND,
-                        )
+                        (decide_wide(scene, &self.geometry, &policy), PICK_NOT_FOUND)
                     }
                 },
                 None => {
                     let others = self.stuck.without_stuck(scene);
-                    let d = decide_wide(
-                        others.as_ref().unwrap_or(scene),
-                        &self.geometry,
-                        &self.policy,
-                    );
+                    let d = decide_wide(others.as_ref().unwrap_or(scene), &self.geometry, &policy);
                     // A target at a set-aside place means every chunk is (the others would
                     // have been decided on): try it another way.
                     let stuck_target = d.target.is_some_and(|t| {
                         t.class == ObservedClass::Chunk && self.stuck.is_set_aside(t.centroid)
                     });
                     let d = if stuck_target {
-                        vary_stuck(d, self.stuck.run(), &self.geometry, &self.policy)
+                        vary_stuck(d, self.stuck.run(), &self.geometry, &policy)
                     } else {
                         d
                     };
@@ -435,7 +438,17 @@ impl Pipeline {
             self.stuck.decided(chunk);
             pick = picked;
             times.policy_ms += ms(t);
-            self.last_was_jelly = decision.why == JELLY_SCOOP;
+            let decision = if self.jelly_bowl {
+                jelly_sweep(decision, self.jelly_sweeps, &self.geometry, &policy)
+            } else {
+                decision
+            };
+            if decision.why == JELLY_SWEEP {
+                self.jelly_sweeps = self.jelly_sweeps.saturating_add(1);
+            }
+            self.last_was_jelly = decision.why == JELLY_SCOOP
+                || decision.why == JELLY_SWEEP
+                || (self.jelly_bowl && decision.why == HIDDEN_SCOOP);
             let decision = if self.last_was_jelly {
                 turned_by(decision, jelly_turn(self.jelly_strokes))
             } else {
@@ -455,12 +468,28 @@ impl Pipeline {
         })
     }
 
+    /// The policy's settings for a wide decision: a bowl that showed jelly is clear only when
+    /// `jelly_clear_floor_visible` of its floor shows ([`shows_jelly`]).
+    fn wide_policy(&self) -> PolicyParams {
+        let mut policy = self.policy;
+        if self.jelly_bowl {
+            policy.clear_floor_visible = policy.jelly_clear_floor_visible;
+        }
+        policy
+    }
+
     /// Whether LAVA treats this frame's food as deep ([`food_is_deep`]), remembering a
     /// confident deep call or a bed ([`holds_bed`]) for the rest of the bowl.
     fn deep_food(&mut self, scoop: &ScoopDecision, scene: Option<&Scene>) -> bool {
         let instances = scene.map(|s| s.food.len());
-        self.deep_bowl |= called_deep_bowl(scoop.p_deep, scoop.deep)
-            || holds_bed(instances, scene.and_then(|s| s.floor_visible));
+        self.jelly_bowl |= scene.is_some_and(shows_jelly);
+        self.deep_bowl |= marks_deep_bowl(
+            scoop.p_deep,
+            scoop.deep,
+            instances,
+            scene.and_then(|s| s.floor_visible),
+            self.jelly_bowl,
+        );
         food_is_deep(scoop.deep, self.deep_bowl, instances)
     }
 

@@ -633,3 +633,104 @@ fn food_no_network_names_that_hides_the_floor_is_a_bed() {
     assert!(!holds_bed(None, Some(0.0)));
     assert!(!holds_bed(Some(0), None));
 }
+
+#[test]
+fn a_bowl_that_showed_jelly_never_turns_into_a_bed() {
+    use lava_vision::policy::{marks_deep_bowl, BED_FLOOR_VISIBLE};
+    let spread = Some(BED_FLOOR_VISIBLE - 0.1);
+    // No instance found and the floor hidden: a bed (broth), unless the bowl showed jelly
+    // (its last cubes spread thin).
+    assert!(marks_deep_bowl(0.0, false, Some(0), spread, false));
+    assert!(!marks_deep_bowl(0.0, false, Some(0), spread, true));
+    // A confident deep call marks the bowl either way.
+    assert!(marks_deep_bowl(0.95, true, Some(0), spread, true));
+    assert!(!marks_deep_bowl(0.5, false, Some(0), Some(1.0), false));
+}
+
+#[test]
+fn a_jelly_region_shows_jelly_and_chunks_do_not() {
+    use lava_vision::policy::shows_jelly;
+    let r = rig();
+    let centre = nominal(&r);
+    let chunks = scene_with(&r, centre, &[Vec2::new(0.02, 0.0)]);
+    assert!(!shows_jelly(&chunks));
+    let bowl = bowl_mask(&r, centre);
+    let jelly = chunk_mask(&r, centre, Vec2::new(0.0, 0.02));
+    let obs = [
+        Observation {
+            class: ObservedClass::Bowl,
+            score: 0.99,
+            mask: &bowl,
+        },
+        Observation {
+            class: ObservedClass::Jelly,
+            score: 0.9,
+            mask: &jelly,
+        },
+    ];
+    let s = build_scene(&obs, &r.view, &r.geometry, &r.scene).unwrap();
+    assert!(shows_jelly(&s), "{:?}", s.food);
+}
+
+#[test]
+fn a_jelly_bowl_that_looks_clear_gets_a_last_stroke_along_each_heading() {
+    use lava_vision::policy::{jelly_sweep, JELLY_SWEEP, JELLY_SWEEPS};
+    let r = rig();
+    let done = Decision {
+        action: Action::BowlDone,
+        target: None,
+        region: None,
+        why: "no food instance in the bowl",
+        turn_bowl: None,
+    };
+    for k in 0..JELLY_SWEEPS {
+        let d = jelly_sweep(done, k, &r.geometry, &r.params);
+        assert_eq!(d.why, JELLY_SWEEP, "sweep {k}");
+        let (heading, delta) = stroke(d.action);
+        // From the centre toward the scoop wall (the pipeline turns it).
+        assert!(delta < 0.01, "{d:?}");
+        assert!(
+            heading.dot(Vec2::from_angle(r.params.scoop_heading)) > 0.999,
+            "{d:?}"
+        );
+    }
+    assert_eq!(
+        jelly_sweep(done, JELLY_SWEEPS, &r.geometry, &r.params),
+        done
+    );
+    // A decision that scoops is left as it is.
+    let scoop = Decision {
+        action: Action::WallGuidedScoop {
+            delta: 0.02,
+            gamma: 1.0,
+        },
+        ..done
+    };
+    assert_eq!(jelly_sweep(scoop, 0, &r.geometry, &r.params), scoop);
+}
+
+#[test]
+fn the_last_cube_of_jelly_hides_the_floor_of_a_jelly_bowl_only() {
+    // A 7 mm patch (one or two 1 cm cubes, under 2 % of the floor): food in a jelly bowl,
+    // where the floor must show `jelly_clear_floor_visible`; clear in any other.
+    let r = rig();
+    let at = Vec2::new(-0.02, 0.025);
+    let s = scene_with_hidden(&r, nominal(&r), at, 0.007);
+    let visible = s.floor_visible.unwrap();
+    assert!(
+        visible > r.params.clear_floor_visible && visible < r.params.jelly_clear_floor_visible,
+        "floor visible {visible}"
+    );
+    assert_eq!(
+        decide_wide(&s, &r.geometry, &r.params).action,
+        Action::BowlDone
+    );
+    let jelly = PolicyParams {
+        clear_floor_visible: r.params.jelly_clear_floor_visible,
+        ..r.params
+    };
+    let d = decide_wide(&s, &r.geometry, &jelly);
+    assert_eq!(d.why, HIDDEN_SCOOP, "{d:?}");
+    let (heading, _) = stroke(d.action);
+    assert!(heading.dot(at.normalize()) > 0.95, "{d:?}");
+}

@@ -166,6 +166,9 @@ pub struct PolicyRaw {
     pub bowl_refresh_deep: i64,
     /// Wide food: the bowl is clear only when at least this share of its floor shows as bowl.
     pub clear_floor_visible: f64,
+    /// Jelly: the same share for a bowl in which TargetNet named jelly (one 1 cm cube hides
+    /// about 1 % of the floor).
+    pub jelly_clear_floor_visible: f64,
     /// Deep food: LAVA digs deeper than h when h has fallen less than `dig_min_drop` over this
     /// many direct scoops.
     pub dig_window: i64,
@@ -196,6 +199,7 @@ impl Default for PolicyRaw {
             min_bowl_area_px: 5000.0,
             bowl_refresh_deep: 3,
             clear_floor_visible: 0.95,
+            jelly_clear_floor_visible: 0.985,
             dig_window: 3,
             dig_min_drop: 0.002,
             dig_step: 0.005,
@@ -251,6 +255,8 @@ pub struct PolicyParams {
     pub bowl_refresh_deep: u32,
     /// Wide food: share of the floor that must show for the bowl to be clear.
     pub clear_floor_visible: f64,
+    /// Jelly: share of the floor that must show for a jelly bowl to be clear.
+    pub jelly_clear_floor_visible: f64,
     /// Deep food: direct scoops per progress check of h.
     pub dig_window: u32,
     /// Deep food: the fall in h that counts as progress, m.
@@ -426,6 +432,12 @@ impl PolicyRaw {
             clear_floor_visible: in_range(
                 "policy.clear_floor_visible",
                 self.clear_floor_visible,
+                0.0,
+                1.0,
+            )?,
+            jelly_clear_floor_visible: in_range(
+                "policy.jelly_clear_floor_visible",
+                self.jelly_clear_floor_visible,
                 0.0,
                 1.0,
             )?,

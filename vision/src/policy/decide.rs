@@ -130,6 +130,8 @@ pub struct PolicyParams {
     pub touchdown_behind: f32,
     /// Wide food: the bowl is clear only when at least this share of its floor shows.
     pub clear_floor_visible: f32,
+    /// Jelly: the same share for a bowl that showed jelly ([`shows_jelly`]).
+    pub jelly_clear_floor_visible: f32,
     /// Deep food: when LAVA's direct scoops go deeper than h.
     pub dig: DigParams,
     /// Deep food: a fill closer than this to the rim scoops the difference higher, m
@@ -156,6 +158,7 @@ impl PolicyParams {
             dish_length: 0.05,
             touchdown_behind: 0.015,
             clear_floor_visible: p.clear_floor_visible as f32,
+            jelly_clear_floor_visible: p.jelly_clear_floor_visible as f32,
             dig: DigParams {
                 window: p.dig_window as usize,
                 min_drop: p.dig_min_drop as f32,
@@ -485,6 +488,65 @@ pub const BED_FLOOR_VISIBLE: f32 = 0.8;
 /// no bite once the floor showed through it).
 pub fn holds_bed(instances: Option<usize>, floor_visible: Option<f32>) -> bool {
     instances == Some(0) && floor_visible.is_some_and(|v| v < BED_FLOOR_VISIBLE)
+}
+
+/// Whether this frame marks the bowl as deep food for the rest of it: a confident deep call
+/// ([`called_deep_bowl`]), or a bed ([`holds_bed`]) in a bowl that never showed jelly
+/// (`jelly_bowl`, [`shows_jelly`]).
+pub fn marks_deep_bowl(
+    p_deep: f32,
+    deep: bool,
+    instances: Option<usize>,
+    floor_visible: Option<f32>,
+    jelly_bowl: bool,
+) -> bool {
+    called_deep_bowl(p_deep, deep) || (!jelly_bowl && holds_bed(instances, floor_visible))
+}
+
+/// Whether TargetNet names jelly in `scene`. A bowl that showed jelly is diced cubes to its
+/// end, never a bed ([`holds_bed`], [`marks_deep_bowl`]): once a few strokes have spread the last cubes of a 2 cm
+/// fill thin (29 cubes of 1 cm), TargetNet names no region in them while they still hide a
+/// third of the floor, and the bed rule took the bowl for deep food; the direct scoops that
+/// followed lifted no cube in 117 attempts (`RUST_LOG=lava_eval=debug lava-eval run --policies
+/// lava --configs jelly-2cm --bowls 1 --seed 20261239`, `decision` lines, before this rule).
+/// The floor they hide is scooped by the wide primitive instead ([`HIDDEN_SCOOP`]).
+pub fn shows_jelly(scene: &Scene) -> bool {
+    scene.food.iter().any(|f| f.class == ObservedClass::Jelly)
+}
+
+/// The `why` of a last stroke through a jelly bowl that looks clear ([`jelly_sweep`]).
+pub const JELLY_SWEEP: &str =
+    "jelly: the bowl looks clear; a last stroke for cubes no network sees";
+
+/// Strokes LAVA makes through a jelly bowl once it looks clear, one along each heading of
+/// [`jelly_turn`]: 8. The last two or three 1 cm cubes of a 2 cm fill lie apart on the floor
+/// where TargetNet's bowl mask covers them (the floor shows 99.8 to 100 % with two cubes left
+/// at 42 to 49 mm from the centre: seeds 20261239 and 20261240, `lava-eval run --policies lava
+/// --configs jelly-2cm --bowls 1`), and 7 % of the bowl was left.
+pub const JELLY_SWEEPS: u32 = 8;
+
+/// `decision` unless it declares a jelly bowl done with fewer than [`JELLY_SWEEPS`] last
+/// strokes made (`sweeps`): then a wall-guided stroke from the centre toward the scoop wall
+/// ([`JELLY_SWEEP`]; the pipeline turns it as it turns every jelly stroke).
+pub fn jelly_sweep(
+    decision: Decision,
+    sweeps: u32,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> Decision {
+    if decision.action != Action::BowlDone || sweeps >= JELLY_SWEEPS {
+        return decision;
+    }
+    Decision {
+        action: Action::WallGuidedScoop {
+            delta: params.jelly_delta.min(geometry.floor_radius - 0.01),
+            gamma: wrap(params.scoop_heading + PI),
+        },
+        target: None,
+        region: None,
+        why: JELLY_SWEEP,
+        turn_bowl: None,
+    }
 }
 
 /// Whether LAVA takes this frame's food for deep: ScoopNet says so (`deep`), or the bowl was

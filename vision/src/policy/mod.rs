@@ -78,11 +78,18 @@
 //! bowl once a frame in it showed a bed (`decide::holds_bed`: TargetNet names no instance
 //! while food hides more than a fifth of the floor): the broth left in soup once its tofu is
 //! eaten, which ScoopNet, having seen the chunks, calls wide, and which the wide primitive's
-//! strokes to the wall cannot lift.
+//! strokes to the wall cannot lift. A bowl in which TargetNet once named jelly never holds a
+//! bed (`decide::marks_deep_bowl`, `decide::shows_jelly`): the last cubes spread thin show no
+//! region yet hide a third of the floor, and direct scoops lift no cube. In a jelly bowl the
+//! floor they hide is scooped along turning headings like the jelly strokes, the bowl is clear
+//! only when `policy.jelly_clear_floor_visible` of the floor shows (a 1 cm cube hides about
+//! 1 %), and once it looks clear LAVA makes `decide::JELLY_SWEEPS` last strokes, one along each
+//! heading (`decide::jelly_sweep`): two lone cubes on the floor hide under TargetNet's bowl
+//! mask (the paper does not say).
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
-//! missed still hides the floor; once it covers one floor sample in 25 it is a region, and
+//! missed still hides the floor; once it covers one floor sample in 100 it is a region, and
 //! a wall-guided stroke runs from the centre through it to the wall beyond), or h below
 //! `policy.deep_clear_depth` (deep) with the floor showing as for wide food (the pipeline runs
 //! TargetNet on such a frame; a low level over a hidden floor is scooped at
@@ -112,9 +119,10 @@ pub mod stuck;
 
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
-    called_deep_bowl, decide_deep, decide_wide, food_is_deep, holds_bed, jelly_turn, region_of,
-    vary_stuck, Action, Decision, PolicyParams, Region, BED_FLOOR_VISIBLE, DEEP_BOWL_P, DEEP_DONE,
-    DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
+    called_deep_bowl, decide_deep, decide_wide, food_is_deep, holds_bed, jelly_sweep, jelly_turn,
+    marks_deep_bowl, region_of, shows_jelly, vary_stuck, Action, Decision, PolicyParams, Region,
+    BED_FLOOR_VISIBLE, DEEP_BOWL_P, DEEP_DONE, DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP,
+    JELLY_SWEEP, JELLY_SWEEPS, STUCK_ALIGNED, STUCK_TURNED,
 };
 pub use dig::{DeepDig, DigParams};
 pub use geometry::CameraView;

@@ -14,9 +14,9 @@
 //! default bowl pose and spoon.
 //!
 //! The wall-guided slide runs with the tip 4 mm above the floor (the bowl's
-//! `floor_clearance`; the plate's leading edge about 1 mm over it) to 2 mm
-//! short of the floor's edge (the fitted median, its corner rounded, to about
-//! 5 mm short): low enough that the dish gets under a tofu chunk instead of
+//! `floor_clearance`; the plate's leading edge about 1 mm over it) to 3 mm
+//! past the floor's edge, into the flared wall (the fitted median, its corner
+//! rounded, 3 mm short at the slide's height: [`WALL_SLIDE_END_X`]): low enough that the dish gets under a tofu chunk instead of
 //! pushing it into the wall. With the tip lip the simulated spoon had until
 //! stop 26, scripted strokes at 6 mm broke 14 of 24 chunks, at 4 mm 6 of 24;
 //! the bare plate breaks none (`cargo test -p lava-sim --test world_tofu`). A
@@ -40,6 +40,19 @@ use nalgebra::Vector3;
 /// (`lava_sim::scene::TipScript::direct_scoop`, at 20 mm).
 pub const DIRECT_LIFT_X: f64 = 0.015;
 
+/// Where (bowl frame x, m) the wall-guided slide ends: 3 mm past the floor's edge (55 mm),
+/// into the flared wall, and the dish tips up 2 mm further. The fitted median rounds the
+/// corner: its tip reaches 52 mm from the centre 4 mm up and 55 mm 9 mm up, 2.5 mm inside the
+/// wall. Ended 2 mm short (53 mm, the median's tip at 51 mm), a stroke pushed jelly cubes to
+/// the wall and tipped up in front of them: scripted strokes from the centre lifted 5 to 7 %
+/// of a 2 cm fill with the tip at 50 to 51 mm, 19 % at 53 to 55 mm (four headings, the world
+/// alone), and LAVA's first stroke into that fill lifted 7 cubes to 9 mm and dropped them all.
+/// With this end (seed 20261239, 600 s): jelly-2cm 3 -> 38 % eaten, jelly-4cm 48 -> 91 %; the
+/// fruit bowls of that seed (3) cleared in 100 to 260 s instead of 800 to 1150 s (and one
+/// failure); tofu-4 and tofu-5 1 and 1 of 3 successes against 1 and 2 (a chunk over the rim
+/// and a broken chunk either way).
+pub const WALL_SLIDE_END_X: f64 = 0.058;
+
 fn wp(x: f64, y: f64, z: f64, pitch: f64, duration: f64) -> Waypoint {
     Waypoint {
         position: Vector3::new(x, y, z),
@@ -62,9 +75,9 @@ pub fn nominal_waypoints(family: TrajectoryFamily, food_depth: f64) -> Vec<Waypo
             // descend behind the target to the floor
             wp(-0.025, 0.0, 0.004, 1.27, 0.6),
             // slide under the target towards the wall
-            wp(0.053, 0.0, 0.004, 1.37, 1.0),
+            wp(WALL_SLIDE_END_X, 0.0, 0.004, 1.37, 1.0),
             // tip the dish up against the wall
-            wp(0.055, 0.0, 0.020, 1.70, 0.6),
+            wp(WALL_SLIDE_END_X + 0.002, 0.0, 0.020, 1.70, 0.6),
             // lift out of the bowl, dish up
             wp(0.030, 0.0, 0.150, 1.70, 0.9),
         ],
