@@ -158,3 +158,40 @@ fn outcomes_follow_the_thresholds() {
         "a bowl not emptied is a failure"
     );
 }
+
+#[test]
+fn a_chunk_the_dish_has_sunk_into_behind_its_back_rim_is_held_by_the_spoon() {
+    use lava_sim::scene::bowl_world::Region;
+    use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+    let mut cfg = WorldConfig::default();
+    cfg.food.kind = FoodKind::Tofu;
+    cfg.food.chunks = 1;
+    cfg.food.chunk_positions = vec![[0.0, 0.0]];
+    let mut w = BowlWorld::new(&cfg).unwrap();
+    w.settle(50);
+    let cells = w.chunks()[0].bodies.clone();
+    let centre = cells
+        .iter()
+        .map(|&i| w.food_centre(&w.food()[i]).coords)
+        .sum::<Vector3<f64>>()
+        / cells.len() as f64;
+    // The dish level and open upward, its axis along base +x, placed so that the chunk's
+    // centre lies 6 mm over the plate and 3.5 mm behind the back rim: half of its cells are
+    // up to 10 mm behind the back rim, as the kinematic dish leaves a chunk it sank into.
+    let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+        Vector3::z(),
+        -Vector3::y(),
+        Vector3::x(),
+    ]));
+    let local = Vector3::new(0.006, 0.0, -w.config().spoon.dish_length - 0.0035);
+    let pose = Isometry3::from_parts(
+        Translation3::from(centre - r * local),
+        UnitQuaternion::from_rotation_matrix(&r),
+    );
+    w.teleport_tip(pose);
+    for &i in &cells {
+        let b = &w.food()[i];
+        let at = w.spoon().pose.inverse_transform_point(&w.food_centre(b));
+        assert_eq!(w.region(b), Region::Spoon, "a cell at {at:?} (tip frame)");
+    }
+}

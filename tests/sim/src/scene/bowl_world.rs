@@ -10,7 +10,7 @@
 use crate::scene::bowl::{bowl_pose, BowlBody};
 use crate::scene::error::SceneError;
 use crate::scene::food::{self, Chunk, FoodBody};
-use crate::scene::spoon::Spoon;
+use crate::scene::spoon::{Spoon, STUCK_MARGIN};
 use crate::scene::tally::{Bite, LiftTracker, Tally};
 use crate::scene::tolerances;
 use lava_config::WorldConfig;
@@ -216,11 +216,10 @@ impl BowlWorld {
     /// every chunk with at least half of its cells there (a chunk is eaten whole). The food
     /// is marked eaten and disabled; a bite with nothing in the spoon is not recorded.
     pub fn take_bite(&mut self) {
-        let above = self.particle_scale();
         let held: Vec<bool> = self
             .food
             .iter()
-            .map(|b| !b.eaten && self.spoon.holds(&self.food_centre(b), above))
+            .map(|b| !b.eaten && self.spoon_holds(b))
             .collect();
         let mut eat: Vec<usize> = (0..self.food.len())
             .filter(|&i| held[i] && self.food[i].chunk.is_none())
@@ -344,13 +343,35 @@ impl BowlWorld {
         4.0 * self.cfg.food.particle_radius
     }
 
+    /// Whether the spoon holds `body` ([`Spoon::holds`]). Loose food: its centre in the dish
+    /// up to two particle diameters above the rim. A chunk's cell or a jelly cube: up to two
+    /// chunk edges above the rim (a chunk carried on top of another) and up to half a chunk
+    /// edge beyond the dish's edges, tip and back, so that a chunk the kinematic dish has sunk
+    /// into (its back rim between the chunk's cells: see the module doc of
+    /// [`crate::scene::spoon`]) is carried by it, as it is, and eaten with the bite. Held to
+    /// the stuck margin, such a chunk rode through the bite-transfer pose uneaten, 6 of its 8
+    /// cells 3 to 7 mm behind the back rim, and back to the observation pose, where it counted
+    /// as spilled: 18.75 % of a tofu-4 bowl, in each of the 3 bowls of `lava-eval run
+    /// --policies lava --configs tofu-4 --bowls 3 --seed 20261239` before this rule.
+    fn spoon_holds(&self, body: &FoodBody) -> bool {
+        let p = self.food_centre(body);
+        let loose = self.particle_scale();
+        if body.chunk.is_some() {
+            let size = self.cfg.food.chunk_size;
+            self.spoon
+                .holds_within(&p, loose.max(2.0 * size), STUCK_MARGIN.max(size / 2.0))
+        } else {
+            self.spoon.holds(&p, loose)
+        }
+    }
+
     /// Where a food body is now.
     pub fn region(&self, body: &FoodBody) -> Region {
         if body.eaten {
             return Region::Eaten;
         }
         let p = self.food_centre(body);
-        if self.spoon.holds(&p, self.particle_scale()) {
+        if self.spoon_holds(body) {
             Region::Spoon
         } else if self.bowl.contains(&p) {
             Region::Bowl

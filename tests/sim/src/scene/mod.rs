@@ -41,7 +41,9 @@
 //!
 //! # Measurements (see [`tally::Tally`])
 //! * in the spoon: food whose centre is inside the spoon's dish box (dish footprint, up to
-//!   two particle diameters above the rim);
+//!   two particle diameters above the rim; a chunk's cell or a jelly cube up to two chunk
+//!   edges above it and half a chunk edge beyond the footprint: a chunk carried on another,
+//!   or one the kinematic dish sank into, is carried);
 //! * in the bowl: otherwise, food whose centre is inside the bowl's inner volume (radius of the
 //!   wall at that height plus 3 mm, from the bottom to 5 cm above the rim);
 //! * spilled: all other food (on the table, on the floor, in the air outside the bowl);

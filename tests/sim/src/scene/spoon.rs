@@ -116,16 +116,22 @@ impl Spoon {
     }
 
     /// Whether a base-frame point is inside the dish's holding volume: the dish footprint up
-    /// to two particle diameters `above` the rim, grown by [`STUCK_MARGIN`] on the other sides
+    /// to `above` the rim (two particle diameters for loose food), grown by [`STUCK_MARGIN`] on the other sides
     /// so that food wedged against the dish's back, edge or tip (where the kinematic spoon
     /// pressed it) counts as carried by the spoon, as it is.
     pub fn holds(&self, p: &Point3<f64>, above: f64) -> bool {
+        self.holds_within(p, above, STUCK_MARGIN)
+    }
+
+    /// [`Spoon::holds`] with the volume grown by `margin` (instead of [`STUCK_MARGIN`]) below
+    /// the plate and beyond its edges, tip and back.
+    pub fn holds_within(&self, p: &Point3<f64>, above: f64, margin: f64) -> bool {
         let t = self.pose.inverse_transform_point(p);
         let c = &self.cfg;
-        t.x >= -STUCK_MARGIN
+        t.x >= -margin
             && t.x <= c.dish_rim + above
-            && t.y.abs() <= c.dish_width / 2.0 + STUCK_MARGIN
-            && t.z >= -c.dish_length - STUCK_MARGIN
-            && t.z <= STUCK_MARGIN
+            && t.y.abs() <= c.dish_width / 2.0 + margin
+            && t.z >= -c.dish_length - margin
+            && t.z <= margin
     }
 }
