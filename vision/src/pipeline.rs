@@ -479,7 +479,8 @@ impl Pipeline {
     }
 
     /// Whether LAVA treats this frame's food as deep ([`food_is_deep`]), remembering a
-    /// confident deep call or a bed ([`holds_bed`]) for the rest of the bowl.
+    /// confident deep call or a bed outside a jelly bowl ([`marks_deep_bowl`]) for the rest of
+    /// the bowl.
     fn deep_food(&mut self, scoop: &ScoopDecision, scene: Option<&Scene>) -> bool {
         let instances = scene.map(|s| s.food.len());
         self.jelly_bowl |= scene.is_some_and(shows_jelly);

@@ -14,9 +14,13 @@
 //! directory with iceoryx2's prefix and static-config suffix, it is still writable by its
 //! owner (creation never finished), it was last written longer ago than
 //! [`ORPHAN_AGE`] (a live creator finishes in milliseconds), and its details name exactly
-//! the service being opened. A finished service is never touched.
+//! the service being opened. A finished service is never touched. Other processes create and
+//! remove services in the same directory meanwhile: a file that vanishes between the listing
+//! and the look is skipped, not an error (`scripts/test` once failed the orphan test so, its
+//! other test's service dropped mid-scan: "remove orphaned service ... NotFound").
 
 use iceoryx2::config::Config;
+use std::io::ErrorKind;
 use std::os::unix::fs::PermissionsExt;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -39,9 +43,18 @@ pub fn remove_orphaned_creation(name: &str) -> std::io::Result<Vec<PathBuf>> {
         if !(file.starts_with(&prefix) && file.ends_with(&suffix)) {
             continue;
         }
-        if is_orphaned(&path, &wanted)? {
-            std::fs::remove_file(&path)?;
-            removed.push(path);
+        match is_orphaned(&path, &wanted) {
+            Ok(true) => {}
+            Ok(false) => continue,
+            // Its owner removed it between the listing and the look: not ours to remove.
+            Err(e) if e.kind() == ErrorKind::NotFound => continue,
+            Err(e) => return Err(e),
+        }
+        match std::fs::remove_file(&path) {
+            // Another opener of the same name removed the orphan first: it is gone either way.
+            Ok(()) => removed.push(path),
+            Err(e) if e.kind() == ErrorKind::NotFound => removed.push(path),
+            Err(e) => return Err(e),
         }
     }
     Ok(removed)

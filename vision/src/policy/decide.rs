@@ -3,7 +3,8 @@
 //! bowl is clear. The choices and the paper's words behind them are in [`crate::policy`].
 //!
 //! Owns [`Region`], [`Action`], [`Decision`], [`PolicyParams`], [`region_of`], [`decide_wide`],
-//! [`decide_deep`], [`food_is_deep`] and [`vary_stuck`]. Invariants: pure functions of
+//! [`decide_deep`], [`food_is_deep`], [`marks_deep_bowl`], [`jelly_sweep`] and [`vary_stuck`].
+//! Invariants: pure functions of
 //! their inputs; every parameter of an action is finite and inside the planner's domain (delta
 //! on the floor, a positive push that ends near the centre, a depth in the bowl); angles are in
 //! `(-pi, pi]`.
@@ -504,9 +505,9 @@ pub fn marks_deep_bowl(
 }
 
 /// Whether TargetNet names jelly in `scene`. A bowl that showed jelly is diced cubes to its
-/// end, never a bed ([`holds_bed`], [`marks_deep_bowl`]): once a few strokes have spread the last cubes of a 2 cm
-/// fill thin (29 cubes of 1 cm), TargetNet names no region in them while they still hide a
-/// third of the floor, and the bed rule took the bowl for deep food; the direct scoops that
+/// end, never a bed ([`holds_bed`], [`marks_deep_bowl`]): once a few strokes have spread the
+/// last cubes of a 2 cm fill thin (29 cubes of 1 cm), TargetNet names no region in them while
+/// they still hide a third of the floor, and the bed rule took the bowl for deep food; the direct scoops that
 /// followed lifted no cube in 117 attempts (`RUST_LOG=lava_eval=debug lava-eval run --policies
 /// lava --configs jelly-2cm --bowls 1 --seed 20261239`, `decision` lines, before this rule).
 /// The floor they hide is scooped by the wide primitive instead ([`HIDDEN_SCOOP`]).
@@ -522,7 +523,9 @@ pub const JELLY_SWEEP: &str =
 /// [`jelly_turn`]: 8. The last two or three 1 cm cubes of a 2 cm fill lie apart on the floor
 /// where TargetNet's bowl mask covers them (the floor shows 99.8 to 100 % with two cubes left
 /// at 42 to 49 mm from the centre: seeds 20261239 and 20261240, `lava-eval run --policies lava
-/// --configs jelly-2cm --bowls 1`), and 7 % of the bowl was left.
+/// --configs jelly-2cm --bowls 1`), and 7 % of the bowl was left; with the last strokes both
+/// bowls cleared (in 437 and 465 s), and so did the 7 jelly-2cm bowls of the fresh seed
+/// 20261242 (`tests/eval/results/lava-7-bowls`).
 pub const JELLY_SWEEPS: u32 = 8;
 
 /// `decision` unless it declares a jelly bowl done with fewer than [`JELLY_SWEEPS`] last

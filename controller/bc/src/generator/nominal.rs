@@ -50,7 +50,11 @@ pub const DIRECT_LIFT_X: f64 = 0.015;
 /// With this end (seed 20261239, 600 s): jelly-2cm 3 -> 38 % eaten, jelly-4cm 48 -> 91 %; the
 /// fruit bowls of that seed (3) cleared in 100 to 260 s instead of 800 to 1150 s (and one
 /// failure); tofu-4 and tofu-5 1 and 1 of 3 successes against 1 and 2 (a chunk over the rim
-/// and a broken chunk either way).
+/// and a broken chunk either way). Scored on the fresh seed 20261241 with the jelly rules of
+/// `lava_vision::policy` and the world's tally fix (`lava-eval run --policies lava --configs
+/// tofu-4,tofu-5,fruit,soup-tofu --bowls 3`, against the code before all three): fruit 1 -> 3
+/// successes of 3 (67 to 128 s; two had run out of the budget), tofu-4 2 -> 2, tofu-5 1 -> 2,
+/// soup-tofu 0 -> 1.
 pub const WALL_SLIDE_END_X: f64 = 0.058;
 
 fn wp(x: f64, y: f64, z: f64, pitch: f64, duration: f64) -> Waypoint {
