@@ -478,9 +478,9 @@ impl Pipeline {
         policy
     }
 
-    /// Whether LAVA treats this frame's food as deep ([`food_is_deep`]), remembering a
-    /// confident deep call or a bed outside a jelly bowl ([`marks_deep_bowl`]) for the rest of
-    /// the bowl.
+    /// Whether LAVA treats this frame's food as deep ([`food_is_deep`]), remembering for the
+    /// rest of the bowl whether it showed jelly ([`shows_jelly`]: [`Self::wide_policy`] reads
+    /// it) and a confident deep call or a bed outside a jelly bowl ([`marks_deep_bowl`]).
     fn deep_food(&mut self, scoop: &ScoopDecision, scene: Option<&Scene>) -> bool {
         let instances = scene.map(|s| s.food.len());
         self.jelly_bowl |= scene.is_some_and(shows_jelly);

@@ -441,12 +441,8 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
         } else {
             j.centroid.normalize_or(scoop_dir)
         };
-        let action = Action::WallGuidedScoop {
-            delta: params.jelly_delta.min(geometry.floor_radius - 0.01),
-            gamma: wrap(dir.to_angle() + PI),
-        };
         let region = if in_sector { Region::R1 } else { Region::R3 };
-        return decision(action, j, region, JELLY_SCOOP);
+        return decision(jelly_stroke(dir, geometry, params), j, region, JELLY_SCOOP);
     }
     Decision {
         action: Action::BowlDone,
@@ -515,6 +511,15 @@ pub fn shows_jelly(scene: &Scene) -> bool {
     scene.food.iter().any(|f| f.class == ObservedClass::Jelly)
 }
 
+/// A jelly stroke: wall-guided from `jelly_delta` out (kept on the floor) toward the wall at
+/// heading `dir`.
+fn jelly_stroke(dir: Vec2, geometry: &BowlGeometry, params: &PolicyParams) -> Action {
+    Action::WallGuidedScoop {
+        delta: params.jelly_delta.min(geometry.floor_radius - 0.01),
+        gamma: wrap(dir.to_angle() + PI),
+    }
+}
+
 /// The `why` of a last stroke through a jelly bowl that looks clear ([`jelly_sweep`]).
 pub const JELLY_SWEEP: &str =
     "jelly: the bowl looks clear; a last stroke for cubes no network sees";
@@ -541,10 +546,7 @@ pub fn jelly_sweep(
         return decision;
     }
     Decision {
-        action: Action::WallGuidedScoop {
-            delta: params.jelly_delta.min(geometry.floor_radius - 0.01),
-            gamma: wrap(params.scoop_heading + PI),
-        },
+        action: jelly_stroke(Vec2::from_angle(params.scoop_heading), geometry, params),
         target: None,
         region: None,
         why: JELLY_SWEEP,

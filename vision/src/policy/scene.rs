@@ -160,7 +160,8 @@ const FLOOR_PITCH: f32 = 0.004;
 /// sample in this many: 1 %, about one 1 cm jelly cube (a decision scoops it only while less
 /// of the floor shows than the policy's `clear_floor_visible`, or `jelly_clear_floor_visible`
 /// in a jelly bowl). At 4 % until stop 29, the last three or four cubes of a 2 cm jelly fill
-/// (29 cubes) made no region and the bowl was declared done with 14 % of it left.
+/// (29 cubes) made no region and the bowl was declared done with 14 % of it left
+/// (`lava-eval run --policies lava --configs jelly-2cm --bowls 1 --seed 20261239`).
 const HIDDEN_MIN_ONE_IN: usize = 100;
 
 /// The bowl floor seen through the masks: which share of it shows as bowl, and the region

@@ -16,8 +16,9 @@
 //! The wall-guided slide runs with the tip 4 mm above the floor (the bowl's
 //! `floor_clearance`; the plate's leading edge about 1 mm over it) to 3 mm
 //! past the floor's edge, into the flared wall (the fitted median, its corner
-//! rounded, 3 mm short at the slide's height: [`WALL_SLIDE_END_X`]): low enough that the dish gets under a tofu chunk instead of
-//! pushing it into the wall. With the tip lip the simulated spoon had until
+//! rounded, 3 mm short at the slide's height: [`WALL_SLIDE_END_X`]): low
+//! enough that the dish gets under a tofu chunk instead of pushing it into
+//! the wall. With the tip lip the simulated spoon had until
 //! stop 26, scripted strokes at 6 mm broke 14 of 24 chunks, at 4 mm 6 of 24;
 //! the bare plate breaks none (`cargo test -p lava-sim --test world_tofu`). A
 //! slide that ends 6 mm short lifted 2 of 8 fruit chunks from against the

@@ -116,9 +116,9 @@ impl Spoon {
     }
 
     /// Whether a base-frame point is inside the dish's holding volume: the dish footprint up
-    /// to `above` the rim (two particle diameters for loose food), grown by [`STUCK_MARGIN`] on the other sides
-    /// so that food wedged against the dish's back, edge or tip (where the kinematic spoon
-    /// pressed it) counts as carried by the spoon, as it is.
+    /// to `above` the rim (two particle diameters for loose food), grown by [`STUCK_MARGIN`]
+    /// on the other sides so that food wedged against the dish's back, edge or tip (where the
+    /// kinematic spoon pressed it) counts as carried by the spoon, as it is.
     pub fn holds(&self, p: &Point3<f64>, above: f64) -> bool {
         self.holds_within(p, above, STUCK_MARGIN)
     }
