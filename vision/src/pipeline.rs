@@ -13,10 +13,10 @@
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
     build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, food_is_deep, jelly_sweep,
-    jelly_turn, marks_deep_bowl, shows_jelly, vary_stuck, Action, BowlEstimate, BowlGeometry,
-    CameraView, Decision, DeepDig, LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind,
-    PolicyParams, Scene, SceneError, SceneParams, StuckChunks, HIDDEN_SCOOP, JELLY_SCOOP,
-    JELLY_SWEEP,
+    jelly_turn, marks_deep_bowl, shows_jelly, shows_sparse_layer, sweep_sparse_layer, vary_stuck,
+    Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, LavaLow, LavaLowParams,
+    Observation, ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams,
+    StuckChunks, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP, SPARSE_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -159,10 +159,11 @@ pub struct Pipeline {
     pick: Option<[f32; 2]>,
     /// The controller's refusals in a row of LAVA's last plans ([`Pipeline::note_refused`]).
     refused_in_a_row: u32,
-    /// Jelly scoops carried out this bowl (each next one turns: `jelly_turn`).
-    jelly_strokes: u32,
-    /// Whether the last decision was a jelly scoop.
-    last_was_jelly: bool,
+    /// Turning strokes (jelly scoops and sweeps, a sparse layer's strokes) carried out this
+    /// bowl (each next one turns: `jelly_turn`).
+    turning_strokes: u32,
+    /// Whether the last decision was a turning stroke.
+    last_turned: bool,
     /// How much deeper than h LAVA's direct scoops go this bowl.
     dig: DeepDig,
     /// Where chunks stayed through LAVA's scoops this bowl.
@@ -173,6 +174,8 @@ pub struct Pipeline {
     jelly_bowl: bool,
     /// Last strokes made through this jelly bowl once it looked clear ([`jelly_sweep`]).
     jelly_sweeps: u32,
+    /// Deep food in this bowl thinned to a sparse last layer ([`shows_sparse_layer`]).
+    sparse_layer: bool,
 }
 
 fn ms(since: Instant) -> f64 {
@@ -206,13 +209,14 @@ impl Pipeline {
             deep_since_bowl: 0,
             pick: None,
             refused_in_a_row: 0,
-            jelly_strokes: 0,
-            last_was_jelly: false,
+            turning_strokes: 0,
+            last_turned: false,
             dig: DeepDig::new(params.dig),
             stuck: StuckChunks::new(),
             deep_bowl: false,
             jelly_bowl: false,
             jelly_sweeps: 0,
+            sparse_layer: false,
         }
     }
 
@@ -299,14 +303,15 @@ impl Pipeline {
         self.last_bowl = None;
         self.deep_since_bowl = 0;
         self.refused_in_a_row = 0;
-        self.jelly_strokes = 0;
-        self.last_was_jelly = false;
+        self.turning_strokes = 0;
+        self.last_turned = false;
         self.dig.new_bowl();
         self.stuck.new_bowl();
         self.lava_low.new_bowl();
         self.deep_bowl = false;
         self.jelly_bowl = false;
         self.jelly_sweeps = 0;
+        self.sparse_layer = false;
     }
 
     /// The controller refused the last command (its plan broke a limit: for some headings
@@ -319,8 +324,8 @@ impl Pipeline {
     /// The controller carried out the last command.
     pub fn note_done(&mut self) {
         self.refused_in_a_row = 0;
-        if self.last_was_jelly {
-            self.jelly_strokes = self.jelly_strokes.saturating_add(1);
+        if self.last_turned {
+            self.turning_strokes = self.turning_strokes.saturating_add(1);
         }
         self.dig.scoop_done();
     }
@@ -395,9 +400,24 @@ impl Pipeline {
                 net: "depthnet",
                 what: "depth",
             })?;
+            self.sparse_layer |= shows_sparse_layer(floor_visible, &self.policy);
+            let decision = if self.sparse_layer {
+                sweep_sparse_layer(decision, &self.geometry, &self.policy)
+            } else {
+                decision
+            };
             let scooped = matches!(decision.action, Action::DirectScoop { .. });
             self.dig.decided(scooped.then_some(depth.h_m));
             times.policy_ms += ms(t);
+            self.last_turned = decision.why == SPARSE_SCOOP;
+            let decision = if self.last_turned {
+                turned(
+                    turned_by(decision, jelly_turn(self.turning_strokes)),
+                    self.refused_in_a_row,
+                )
+            } else {
+                decision
+            };
             (decision, Some(depth))
         } else {
             let t = Instant::now();
@@ -446,11 +466,11 @@ impl Pipeline {
             if decision.why == JELLY_SWEEP {
                 self.jelly_sweeps = self.jelly_sweeps.saturating_add(1);
             }
-            self.last_was_jelly = decision.why == JELLY_SCOOP
+            self.last_turned = decision.why == JELLY_SCOOP
                 || decision.why == JELLY_SWEEP
                 || (self.jelly_bowl && decision.why == HIDDEN_SCOOP);
-            let decision = if self.last_was_jelly {
-                turned_by(decision, jelly_turn(self.jelly_strokes))
+            let decision = if self.last_turned {
+                turned_by(decision, jelly_turn(self.turning_strokes))
             } else {
                 decision
             };

@@ -734,3 +734,31 @@ fn the_last_cube_of_jelly_hides_the_floor_of_a_jelly_bowl_only() {
     let (heading, _) = stroke(d.action);
     assert!(heading.dot(at.normalize()) > 0.95, "{d:?}");
 }
+
+#[test]
+fn deep_food_thinned_to_a_sparse_layer_is_swept_to_the_wall_not_direct_scooped() {
+    use lava_vision::policy::{shows_sparse_layer, sweep_sparse_layer, SPARSE_SCOOP};
+    let r = rig();
+    let sparse = r.params.sparse_floor_visible;
+    assert!(!shows_sparse_layer(None, &r.params));
+    assert!(!shows_sparse_layer(Some(sparse - 0.05), &r.params));
+    assert!(shows_sparse_layer(Some(sparse), &r.params));
+    let scoop = decide_deep(0.013, Some(sparse + 0.1), 0.0, &r.geometry, &r.params).unwrap();
+    assert!(
+        matches!(scoop.action, Action::DirectScoop { .. }),
+        "{scoop:?}"
+    );
+    let d = sweep_sparse_layer(scoop, &r.geometry, &r.params);
+    assert_eq!(d.why, SPARSE_SCOOP);
+    let (heading, delta) = stroke(d.action);
+    // From the centre toward the scoop wall (the pipeline turns it).
+    assert!(delta < 0.01, "{d:?}");
+    assert!(
+        heading.dot(Vec2::from_angle(r.params.scoop_heading)) > 0.999,
+        "{d:?}"
+    );
+    // The bowl done stays done.
+    let done = decide_deep(0.002, Some(1.0), 0.0, &r.geometry, &r.params).unwrap();
+    assert_eq!(done.action, Action::BowlDone);
+    assert_eq!(sweep_sparse_layer(done, &r.geometry, &r.params), done);
+}

@@ -169,6 +169,10 @@ pub struct PolicyRaw {
     /// Jelly: the same share for a bowl in which TargetNet named jelly (one 1 cm cube hides
     /// about 1 % of the floor).
     pub jelly_clear_floor_visible: f64,
+    /// Deep food: once this share of the floor shows through it, the food left is a sparse
+    /// last layer, scooped by wall-guided strokes along turning headings for the rest of the
+    /// bowl.
+    pub sparse_floor_visible: f64,
     /// Deep food: LAVA digs deeper than h when h has fallen less than `dig_min_drop` over this
     /// many direct scoops.
     pub dig_window: i64,
@@ -200,6 +204,7 @@ impl Default for PolicyRaw {
             bowl_refresh_deep: 3,
             clear_floor_visible: 0.95,
             jelly_clear_floor_visible: 0.985,
+            sparse_floor_visible: 0.6,
             dig_window: 3,
             dig_min_drop: 0.002,
             dig_step: 0.005,
@@ -257,6 +262,8 @@ pub struct PolicyParams {
     pub clear_floor_visible: f64,
     /// Jelly: share of the floor that must show for a jelly bowl to be clear.
     pub jelly_clear_floor_visible: f64,
+    /// Deep food: share of the floor showing from which the food is a sparse last layer.
+    pub sparse_floor_visible: f64,
     /// Deep food: direct scoops per progress check of h.
     pub dig_window: u32,
     /// Deep food: the fall in h that counts as progress, m.
@@ -438,6 +445,12 @@ impl PolicyRaw {
             jelly_clear_floor_visible: in_range(
                 "policy.jelly_clear_floor_visible",
                 self.jelly_clear_floor_visible,
+                0.0,
+                1.0,
+            )?,
+            sparse_floor_visible: in_range(
+                "policy.sparse_floor_visible",
+                self.sparse_floor_visible,
                 0.0,
                 1.0,
             )?,

@@ -204,6 +204,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                             why = o.decision.why,
                             p_deep = o.scoop.p_deep,
                             level = rig.world.food_level(),
+                            h = ?o.depth.as_ref().map(|d| d.h_m),
                             floor_visible = ?o.scene.as_ref().and_then(|s| s.floor_visible),
                             "decision"
                         );

@@ -133,6 +133,9 @@ pub struct PolicyParams {
     pub clear_floor_visible: f32,
     /// Jelly: the same share for a bowl that showed jelly ([`shows_jelly`]).
     pub jelly_clear_floor_visible: f32,
+    /// Deep food: the share of the floor showing from which the food left is a sparse last
+    /// layer ([`shows_sparse_layer`]).
+    pub sparse_floor_visible: f32,
     /// Deep food: when LAVA's direct scoops go deeper than h.
     pub dig: DigParams,
     /// Deep food: a fill closer than this to the rim scoops the difference higher, m
@@ -160,6 +163,7 @@ impl PolicyParams {
             touchdown_behind: 0.015,
             clear_floor_visible: p.clear_floor_visible as f32,
             jelly_clear_floor_visible: p.jelly_clear_floor_visible as f32,
+            sparse_floor_visible: p.sparse_floor_visible as f32,
             dig: DigParams {
                 window: p.dig_window as usize,
                 min_drop: p.dig_min_drop as f32,
@@ -442,7 +446,12 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
             j.centroid.normalize_or(scoop_dir)
         };
         let region = if in_sector { Region::R1 } else { Region::R3 };
-        return decision(jelly_stroke(dir, geometry, params), j, region, JELLY_SCOOP);
+        return decision(
+            turning_stroke(dir, geometry, params),
+            j,
+            region,
+            JELLY_SCOOP,
+        );
     }
     Decision {
         action: Action::BowlDone,
@@ -511,9 +520,10 @@ pub fn shows_jelly(scene: &Scene) -> bool {
     scene.food.iter().any(|f| f.class == ObservedClass::Jelly)
 }
 
-/// A jelly stroke: wall-guided from `jelly_delta` out (kept on the floor) toward the wall at
-/// heading `dir`.
-fn jelly_stroke(dir: Vec2, geometry: &BowlGeometry, params: &PolicyParams) -> Action {
+/// A stroke of the turning sweeps (jelly, [`jelly_sweep`], a sparse last layer,
+/// [`sweep_sparse_layer`]): wall-guided from `jelly_delta` out (kept on the floor) toward the
+/// wall at heading `dir`; the pipeline turns each next one by [`jelly_turn`].
+fn turning_stroke(dir: Vec2, geometry: &BowlGeometry, params: &PolicyParams) -> Action {
     Action::WallGuidedScoop {
         delta: params.jelly_delta.min(geometry.floor_radius - 0.01),
         gamma: wrap(dir.to_angle() + PI),
@@ -546,10 +556,56 @@ pub fn jelly_sweep(
         return decision;
     }
     Decision {
-        action: jelly_stroke(Vec2::from_angle(params.scoop_heading), geometry, params),
+        action: turning_stroke(Vec2::from_angle(params.scoop_heading), geometry, params),
         target: None,
         region: None,
         why: JELLY_SWEEP,
+        turn_bowl: None,
+    }
+}
+
+/// Why a direct scoop through a sparse last layer was made a wall-guided stroke
+/// ([`sweep_sparse_layer`]).
+pub const SPARSE_SCOOP: &str =
+    "deep food: a sparse last layer, pushed to the wall along a turning heading and scooped";
+
+/// Whether this frame shows deep food thinned to a sparse last layer: at least
+/// `sparse_floor_visible` of the floor shows through it (`floor_visible`, the share seen as
+/// bowl; `None`: not looked at). The pipeline remembers it for the rest of the bowl.
+///
+/// The direct scoop runs one path across the floor, and its plate's edge pushes a lone
+/// frictionless droplet ahead of it rather than getting under it: in a 2 cm bowl of water the
+/// direct scoops stalled at 80 % eaten with 60 to 70 % of the floor showing, and lifted about
+/// 1 % of the bowl per attempt from there (`RUST_LOG=lava_eval=debug lava-eval run --policies
+/// lava --configs water-2cm --bowls 1 --seed 20261244`, `decision` and `command done` lines;
+/// each of the 7 water-2cm bowls of seed 20261242 ran out of its 120 attempts at 90 to 95 %).
+/// A wall-guided stroke pins the droplets it pushes against the wall, where they ride onto the
+/// dish (3 to 4 droplets a stroke). On the same seed (`lava-eval run --policies lava --configs
+/// water-2cm,water-4cm,water-5.5cm,soup-tofu --bowls 2 --seed 20261244`), from 40 % of the
+/// floor showing the strokes pushed 4 % of the 2 cm water and of the soup over the rim (4
+/// partials of 8); from 60 % all 8 bowls cleared with at most 0.76 % spilled, in 337 to 846 s;
+/// from 80 % all 8, in 496 to 951 s.
+pub fn shows_sparse_layer(floor_visible: Option<f32>, params: &PolicyParams) -> bool {
+    floor_visible.is_some_and(|v| v >= params.sparse_floor_visible)
+}
+
+/// `decision` for deep food in a bowl that showed a sparse last layer
+/// ([`shows_sparse_layer`]): a direct scoop becomes a wall-guided stroke from the centre toward
+/// the scoop wall ([`SPARSE_SCOOP`]; the pipeline turns it as it turns every jelly stroke); any
+/// other decision (the bowl done) is returned as it is.
+pub fn sweep_sparse_layer(
+    decision: Decision,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> Decision {
+    if !matches!(decision.action, Action::DirectScoop { .. }) {
+        return decision;
+    }
+    Decision {
+        action: turning_stroke(Vec2::from_angle(params.scoop_heading), geometry, params),
+        target: None,
+        region: None,
+        why: SPARSE_SCOOP,
         turn_bowl: None,
     }
 }

@@ -65,13 +65,16 @@
 //! filled to within `policy.rim_freeboard` of its rim the scoop runs the difference higher
 //! (`decide::rim_raise`): a full dish's heap fell off on the carry out of the bowl and the
 //! stroke's rise along the far wall pushed food over the rim (the paper does not say). The direct
-//! scoop clears the last layer on the floor too: the controller runs it the floor clearance
-//! over the bowl's curved floor, where loose food gathers, and the bare edge of the spoon gets
-//! under 12 mm grains and droplets. (Until stop 26 that layer was pushed to the wall with a
-//! wall-guided stroke instead, once the direct scoop was at its shallowest: the simulated
-//! spoon's tip lip then pushed a one-layer bed ahead of it. Without the lip, on seed 7305:
-//! cereal and yogurt cleared at every depth either way in about the same time, and water
-//! fared far better by direct scoops alone: 92/95/90 % eaten against 60/84/85 %.) Once ScoopNet
+//! scoop runs the floor clearance over the bowl's curved floor, where loose food gathers, and
+//! the bare edge of the spoon gets under 12 mm grains. Once `policy.sparse_floor_visible` of the
+//! floor shows through deep food (`decide::shows_sparse_layer`), the rest of the bowl is scooped
+//! by wall-guided strokes from the centre along turning headings instead
+//! (`decide::sweep_sparse_layer`, turned like the jelly strokes): the direct scoop's one path
+//! pushes a lone droplet ahead of its edge and lifted about 1 % of a 2 cm bowl of water per
+//! attempt, while the wall pins what a stroke pushes (the paper does not say). (Until stop 26 a
+//! wall-guided stroke took over once the direct scoop was at its shallowest; with the simulated
+//! spoon's old tip lip it pushed a one-layer bed ahead of it, and water fared better by direct
+//! scoops alone. Stop 29's strokes end 3 mm into the flared wall.) Once ScoopNet
 //! has called a bowl deep with `decide::DEEP_BOWL_P`, a frame it calls wide in which TargetNet
 //! finds no food instance is still deep food (`decide::food_is_deep`; its call flickers on
 //! filled bowls, and the wide branch pushed water it could not name over the rim). So does a
@@ -120,9 +123,10 @@ pub mod stuck;
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
     called_deep_bowl, decide_deep, decide_wide, food_is_deep, holds_bed, jelly_sweep, jelly_turn,
-    marks_deep_bowl, region_of, shows_jelly, vary_stuck, Action, Decision, PolicyParams, Region,
-    BED_FLOOR_VISIBLE, DEEP_BOWL_P, DEEP_DONE, DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP,
-    JELLY_SWEEP, JELLY_SWEEPS, STUCK_ALIGNED, STUCK_TURNED,
+    marks_deep_bowl, region_of, shows_jelly, shows_sparse_layer, sweep_sparse_layer, vary_stuck,
+    Action, Decision, PolicyParams, Region, BED_FLOOR_VISIBLE, DEEP_BOWL_P, DEEP_DONE,
+    DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP, JELLY_SWEEPS, SPARSE_SCOOP,
+    STUCK_ALIGNED, STUCK_TURNED,
 };
 pub use dig::{DeepDig, DigParams};
 pub use geometry::CameraView;
