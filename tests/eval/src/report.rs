@@ -30,6 +30,11 @@ fn pct(v: f64) -> String {
     format!("{:.0} %", v * 100.0)
 }
 
+/// A fraction as a percentage to two decimals (spillage against its 1 % tolerance).
+fn pct_fine(v: f64) -> String {
+    format!("{:.2} %", v * 100.0)
+}
+
 fn table(out: &mut String, rows: &[Summary], group: &str) {
     let _ = writeln!(
         out,
@@ -136,7 +141,10 @@ fn why(r: &BowlRow) -> String {
         }
     }
     if r.spill_fraction > 0.01 {
-        why.push(format!("spilled {} (tolerance 1 %)", pct(r.spill_fraction)));
+        why.push(format!(
+            "spilled {} (tolerance 1 %)",
+            pct_fine(r.spill_fraction)
+        ));
     }
     if r.broken > 0 {
         why.push(format!("broke {} of {} chunks", r.broken, r.chunks));
@@ -152,7 +160,7 @@ fn lava_failures(rows: &[BowlRow]) -> Vec<String> {
             format!(
                 "- {} bowl {} (seed {}): {}: {}. Ended: {}; {} attempts, {} bites, eaten {}, spilled {}, {} of {} chunks broken, {} vision errors, {} refused",
                 r.setup, r.bowl, r.seed, r.outcome, why(r), r.ended, r.attempts, r.bites,
-                pct(r.eaten_fraction), pct(r.spill_fraction), r.broken, r.chunks, r.vision_errors, r.refused
+                pct(r.eaten_fraction), pct_fine(r.spill_fraction), r.broken, r.chunks, r.vision_errors, r.refused
             )
         })
         .collect()

@@ -3,11 +3,10 @@
 //! bowl is clear. The choices and the paper's words behind them are in [`crate::policy`].
 //!
 //! Owns [`Region`], [`Action`], [`Decision`], [`PolicyParams`], [`region_of`], [`decide_wide`],
-//! [`decide_deep`], [`food_is_deep`], [`marks_deep_bowl`], [`jelly_sweep`] and [`vary_stuck`].
-//! Invariants: pure functions of
-//! their inputs; every parameter of an action is finite and inside the planner's domain (delta
-//! on the floor, a positive push that ends near the centre, a depth in the bowl); angles are in
-//! `(-pi, pi]`.
+//! [`decide_deep`], [`food_is_deep`], [`marks_deep_bowl`], [`jelly_sweep`],
+//! [`sweep_sparse_layer`] and [`vary_stuck`]. Invariants: pure functions of their inputs;
+//! every parameter of an action is finite and inside the planner's domain (delta on the floor,
+//! a positive push that ends near the centre, a depth in the bowl); angles are in `(-pi, pi]`.
 
 use super::dig::DigParams;
 use super::scene::{BowlGeometry, Food, ObservedClass, Scene};
