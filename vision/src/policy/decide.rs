@@ -554,11 +554,20 @@ pub fn jelly_sweep(
     if decision.action != Action::BowlDone || sweeps >= JELLY_SWEEPS {
         return decision;
     }
+    scoop_wall_stroke(JELLY_SWEEP, geometry, params)
+}
+
+/// A decision on no target for a turning stroke from the centre toward the scoop wall, `why`.
+fn scoop_wall_stroke(
+    why: &'static str,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> Decision {
     Decision {
         action: turning_stroke(Vec2::from_angle(params.scoop_heading), geometry, params),
         target: None,
         region: None,
-        why: JELLY_SWEEP,
+        why,
         turn_bowl: None,
     }
 }
@@ -581,8 +590,8 @@ pub const SPARSE_SCOOP: &str =
 /// A wall-guided stroke pins the droplets it pushes against the wall, where they ride onto the
 /// dish (3 to 4 droplets a stroke). On the same seed (`lava-eval run --policies lava --configs
 /// water-2cm,water-4cm,water-5.5cm,soup-tofu --bowls 2 --seed 20261244`), from 40 % of the
-/// floor showing the strokes pushed 4 % of the 2 cm water and of the soup over the rim (4
-/// partials of 8); from 60 % all 8 bowls cleared with at most 0.76 % spilled, in 337 to 846 s;
+/// floor showing the strokes spilled 4 % of the 2 cm water and of the soup (4 partials of
+/// 8); from 60 % all 8 bowls cleared with at most 0.76 % spilled, in 337 to 846 s;
 /// from 80 % all 8, in 496 to 951 s.
 pub fn shows_sparse_layer(floor_visible: Option<f32>, params: &PolicyParams) -> bool {
     floor_visible.is_some_and(|v| v >= params.sparse_floor_visible)
@@ -600,13 +609,7 @@ pub fn sweep_sparse_layer(
     if !matches!(decision.action, Action::DirectScoop { .. }) {
         return decision;
     }
-    Decision {
-        action: turning_stroke(Vec2::from_angle(params.scoop_heading), geometry, params),
-        target: None,
-        region: None,
-        why: SPARSE_SCOOP,
-        turn_bowl: None,
-    }
+    scoop_wall_stroke(SPARSE_SCOOP, geometry, params)
 }
 
 /// Whether LAVA takes this frame's food for deep: ScoopNet says so (`deep`), or the bowl was
