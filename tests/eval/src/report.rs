@@ -90,7 +90,7 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
             }
             if l.spillage.mean > o.spillage.mean {
                 out.push(format!(
-                    "{g}: LAVA spills {:.3}, more than {}'s {:.3}.",
+                    "{g}: LAVA spills {:.4}, more than {}'s {:.4}.",
                     l.spillage.mean,
                     b.name(),
                     o.spillage.mean

@@ -69,7 +69,7 @@ pub fn read_run_info(dir: &Path) -> anyhow::Result<RunInfo> {
 }
 
 /// The run info of a merge of `dirs` by `command`: the shards' sweep seed and thresholds,
-/// their wall times summed and their jobs added up.
+/// their wall times summed, their jobs added up and each of their commands named once.
 pub fn merged_info(dirs: &[PathBuf], command: String) -> anyhow::Result<RunInfo> {
     let shards = dirs
         .iter()
@@ -94,11 +94,17 @@ pub fn merged_info(dirs: &[PathBuf], command: String) -> anyhow::Result<RunInfo>
             first.success
         );
     }
+    let mut commands: Vec<&str> = Vec::new();
+    for s in &shards {
+        if !commands.contains(&s.command.as_str()) {
+            commands.push(&s.command);
+        }
+    }
     Ok(RunInfo {
         command: format!(
             "{command}` of {} shards of `{}",
             shards.len(),
-            first.command
+            commands.join("`, `")
         ),
         seed: first.seed,
         wall_s: shards.iter().map(|s| s.wall_s).sum(),
@@ -138,6 +144,17 @@ mod tests {
         assert!((m.wall_s - 150.0).abs() < 1e-9);
         assert!(
             m.command.contains("2 shards of `lava-eval run --seed 7"),
+            "{}",
+            m.command
+        );
+        // Shards of one sweep run by other commands (other policies, bowls) name each.
+        let mut other = info(7, 20.0);
+        other.command = "lava-eval run --seed 7 --policies fts".into();
+        let d = folder("d", &other);
+        let m = merged_info(&[a.clone(), d], "lava-eval merge".into()).unwrap();
+        assert!(
+            m.command
+                .contains("--shard 1/2`, `lava-eval run --seed 7 --policies fts"),
             "{}",
             m.command
         );

@@ -539,7 +539,8 @@ pub const JELLY_SWEEP: &str =
 /// at 42 to 49 mm from the centre: seeds 20261239 and 20261240, `lava-eval run --policies lava
 /// --configs jelly-2cm --bowls 1`), and 7 % of the bowl was left; with the last strokes both
 /// bowls cleared (in 437 and 465 s), and so did the 7 jelly-2cm bowls of the fresh seed
-/// 20261242 (`tests/eval/results/lava-7-bowls`).
+/// 20261242 (stop 29's 7-bowl run); on seed 20261245 6 of 7 (`tests/eval/results`: one
+/// was declared done with 2 cubes left after its 8 strokes).
 pub const JELLY_SWEEPS: u32 = 8;
 
 /// `decision` unless it declares a jelly bowl done with fewer than [`JELLY_SWEEPS`] last
