@@ -410,14 +410,7 @@ impl Pipeline {
             self.dig.decided(scooped.then_some(depth.h_m));
             times.policy_ms += ms(t);
             self.last_turned = decision.why == SPARSE_SCOOP;
-            let decision = if self.last_turned {
-                turned(
-                    turned_by(decision, jelly_turn(self.turning_strokes)),
-                    self.refused_in_a_row,
-                )
-            } else {
-                decision
-            };
+            let decision = turned(self.turning(decision), self.refused_in_a_row);
             (decision, Some(depth))
         } else {
             let t = Instant::now();
@@ -469,12 +462,7 @@ impl Pipeline {
             self.last_turned = decision.why == JELLY_SCOOP
                 || decision.why == JELLY_SWEEP
                 || (self.jelly_bowl && decision.why == HIDDEN_SCOOP);
-            let decision = if self.last_turned {
-                turned_by(decision, jelly_turn(self.turning_strokes))
-            } else {
-                decision
-            };
-            (turned(decision, self.refused_in_a_row), None)
+            (turned(self.turning(decision), self.refused_in_a_row), None)
         };
         Ok(Outcome {
             decision,
@@ -486,6 +474,16 @@ impl Pipeline {
             times,
             pick,
         })
+    }
+
+    /// `decision` turned by [`jelly_turn`] of the turning strokes made so far when it is one
+    /// itself (`last_turned`: a jelly scoop or sweep, a sparse layer's stroke), else as it is.
+    fn turning(&self, decision: Decision) -> Decision {
+        if self.last_turned {
+            turned_by(decision, jelly_turn(self.turning_strokes))
+        } else {
+            decision
+        }
     }
 
     /// The policy's settings for a wide decision: a bowl that showed jelly is clear only when

@@ -465,8 +465,8 @@ pub fn decide_wide(scene: &Scene, geometry: &BowlGeometry, params: &PolicyParams
 /// it ([`food_is_deep`]). ScoopNet's call flickers on a filled bowl (water-5.5cm, seed 7305:
 /// p_deep 0.09 to 0.45 on 6 of 44 frames at 4.8 to 5.4 cm, between frames at 0.6 to 1.0, as
 /// logged by `RUST_LOG=lava_eval=debug lava-eval run --policies lava --configs water-5.5cm
-/// --bowls 1 --seed 7305` before this rule), and the wide branch pushed the water no network names to the wall, over the rim: 3.5 % of the
-/// bowl spilled in those strokes.
+/// --bowls 1 --seed 7305` before this rule), and the wide branch pushed the water no network
+/// names to the wall, over the rim: 3.5 % of the bowl spilled in those strokes.
 pub const DEEP_BOWL_P: f32 = 0.9;
 
 /// Whether ScoopNet's call (`p_deep`, its `deep` verdict) marks the bowl as deep food.
@@ -511,9 +511,10 @@ pub fn marks_deep_bowl(
 /// Whether TargetNet names jelly in `scene`. A bowl that showed jelly is diced cubes to its
 /// end, never a bed ([`holds_bed`], [`marks_deep_bowl`]): once a few strokes have spread the
 /// last cubes of a 2 cm fill thin (29 cubes of 1 cm), TargetNet names no region in them while
-/// they still hide a third of the floor, and the bed rule took the bowl for deep food; the direct scoops that
-/// followed lifted no cube in 117 attempts (`RUST_LOG=lava_eval=debug lava-eval run --policies
-/// lava --configs jelly-2cm --bowls 1 --seed 20261239`, `decision` lines, before this rule).
+/// they still hide a third of the floor, and the bed rule took the bowl for deep food; the
+/// direct scoops that followed lifted no cube in 117 attempts (`RUST_LOG=lava_eval=debug
+/// lava-eval run --policies lava --configs jelly-2cm --bowls 1 --seed 20261239`, `decision`
+/// lines, before this rule).
 /// The floor they hide is scooped by the wide primitive instead ([`HIDDEN_SCOOP`]).
 pub fn shows_jelly(scene: &Scene) -> bool {
     scene.food.iter().any(|f| f.class == ObservedClass::Jelly)

@@ -54,10 +54,11 @@
 //! Jelly (diced, filled to a depth) is one region, not instances: it is scooped by a
 //! wall-guided stroke toward the scoop wall while the sector holds jelly, else toward the
 //! jelly's side of the bowl, at delta 0 (the stroke starts on the far side of the centre and
-//! pushes a whole radius of cubes to the wall: from 3 cm out it took half as much), and each next jelly stroke of the bowl turns its heading
-//! (`decide::jelly_turn`: 0, +45, -45, +90, ... degrees), so that the strokes work around the
-//! whole wall instead of pushing cubes into one stretch of it 60 times (the paper does not
-//! say; LAVA-low reaches the rest of the wall by having the bowl turned). Deep food (DepthNet's h) is a direct scoop at depth h (at least
+//! pushes a whole radius of cubes to the wall: from 3 cm out it took half as much), and each
+//! next jelly stroke of the bowl turns its heading (`decide::jelly_turn`: 0, +45, -45, +90,
+//! ... degrees), so that the strokes work around the whole wall instead of pushing cubes into
+//! one stretch of it 60 times (the paper does not say; LAVA-low reaches the rest of the wall
+//! by having the bowl turned). Deep food (DepthNet's h) is a direct scoop at depth h (at least
 //! `policy.min_scoop_depth`), sent deeper ([`dig`]: `policy.dig_step` per stall, up to
 //! `policy.dig_max`) once h has fallen less than `policy.dig_min_drop` over
 //! `policy.dig_window` direct scoops: the scoop's one path leaves a crater in the centre that
