@@ -5,57 +5,20 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use lava_config::{FoodKind, WorkcellConfig, WorldConfig};
-use lava_sim::camera::{CameraModel, Frame, Randomisation};
-use lava_sim::scene::BowlWorld;
-use lava_vision::camera_pose::camera_pose;
+mod common;
+
+use common::{render, runtime, view};
+use lava_config::{FoodKind, WorkcellConfig};
 use lava_vision::card::NetName;
 use lava_vision::nets::{card_path, Networks};
-use lava_vision::pipeline::{DecideError, FrameView, Pipeline};
+use lava_vision::pipeline::{DecideError, Pipeline};
 use lava_vision::policy::{Action, SceneError};
-use lava_vision::runtime::Runtime;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
-
-fn runtime() -> &'static Runtime {
-    static RT: OnceLock<Runtime> = OnceLock::new();
-    RT.get_or_init(|| Runtime::init(None).unwrap())
-}
 
 fn pipeline(models: &Path) -> Pipeline {
     let nets = Networks::load(runtime(), models, 1).unwrap();
     let policy = lava_config::vision::PolicyParams::default();
     Pipeline::new(nets, &WorkcellConfig::default(), &policy)
-}
-
-/// A bowl of `kind` seen from the observation pose.
-fn render(kind: FoodKind) -> Frame {
-    let mut cfg = WorldConfig::default();
-    cfg.food.kind = kind;
-    cfg.food.chunks = if kind.has_chunks() { 2 } else { 0 };
-    cfg.food.depth = if kind.has_depth() { 0.04 } else { 0.0 };
-    let mut w = BowlWorld::new(&cfg).unwrap();
-    w.settle(100);
-    let flange = lava_kinematics::forward(&WorkcellConfig::default().observation_q);
-    Frame::capture(
-        &w,
-        &CameraModel::new(&cfg.camera),
-        &flange,
-        &Randomisation::none(),
-    )
-}
-
-fn view<'a>(f: &'a Frame, sequence: u64) -> FrameView<'a> {
-    let wc = WorkcellConfig::default();
-    FrameView {
-        sequence,
-        capture_ns: sequence,
-        width: f.width,
-        height: f.height,
-        rgb: &f.rgb,
-        intrinsics: wc.camera.intrinsics,
-        camera_pose: camera_pose(&wc.observation_q, &wc.camera),
-    }
 }
 
 fn scratch(name: &str) -> PathBuf {
