@@ -30,7 +30,7 @@ fn pct(v: f64) -> String {
     format!("{:.0} %", v * 100.0)
 }
 
-/// A fraction as a percentage to two decimals (spillage against its 1 % tolerance).
+/// A fraction as a percentage to two decimals (spillage against its tolerance).
 fn pct_fine(v: f64) -> String {
     format!("{:.2} %", v * 100.0)
 }
@@ -117,8 +117,8 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
     out
 }
 
-/// Why a bowl did not succeed, read from its row.
-fn why(r: &BowlRow) -> String {
+/// Why a bowl did not succeed, read from its row and the thresholds it was classified with.
+fn why(r: &BowlRow, success: &lava_config::SuccessThresholds) -> String {
     let mut why = Vec::new();
     if !r.cleared {
         if r.ended.starts_with("budget") {
@@ -140,26 +140,27 @@ fn why(r: &BowlRow) -> String {
             why.push(r.ended.clone());
         }
     }
-    if r.spill_fraction > 0.01 {
+    if r.spill_fraction > success.spill_tolerance {
         why.push(format!(
-            "spilled {} (tolerance 1 %)",
-            pct_fine(r.spill_fraction)
+            "spilled {} (tolerance {})",
+            pct_fine(r.spill_fraction),
+            pct_fine(success.spill_tolerance)
         ));
     }
-    if r.broken > 0 {
+    if r.broken as usize > success.max_broken {
         why.push(format!("broke {} of {} chunks", r.broken, r.chunks));
     }
     why.join("; ")
 }
 
 /// The bowls LAVA did not succeed on, with why.
-fn lava_failures(rows: &[BowlRow]) -> Vec<String> {
+fn lava_failures(rows: &[BowlRow], success: &lava_config::SuccessThresholds) -> Vec<String> {
     rows.iter()
         .filter(|r| r.policy == "lava" && r.outcome != "success")
         .map(|r| {
             format!(
                 "- {} bowl {} (seed {}): {}: {}. Ended: {}; {} attempts, {} bites, eaten {}, spilled {}, {} of {} chunks broken, {} vision errors, {} refused",
-                r.setup, r.bowl, r.seed, r.outcome, why(r), r.ended, r.attempts, r.bites,
+                r.setup, r.bowl, r.seed, r.outcome, why(r, success), r.ended, r.attempts, r.bites,
                 pct(r.eaten_fraction), pct_fine(r.spill_fraction), r.broken, r.chunks, r.vision_errors, r.refused
             )
         })
@@ -217,7 +218,7 @@ pub fn write_report(
             let _ = writeln!(out, "- {line}");
         }
     }
-    let failures = lava_failures(rows);
+    let failures = lava_failures(rows, &info.success);
     if !failures.is_empty() {
         let _ = writeln!(out, "\n### Bowls LAVA did not succeed on\n");
         for f in &failures {
@@ -225,4 +226,57 @@ pub fn write_report(
         }
     }
     std::fs::write(dir.join("report.md"), out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn partial(spill_fraction: f64, broken: u32) -> BowlRow {
+        BowlRow {
+            policy: "lava".into(),
+            setup: "cereal-2cm".into(),
+            family: "cereal".into(),
+            bowl: 0,
+            seed: 1,
+            outcome: "partial".into(),
+            cleared: true,
+            time_s: 100.0,
+            attempts: 10,
+            bites: 10,
+            mean_bite_g: 1.0,
+            eaten_fraction: 0.97,
+            spill_fraction,
+            chunks: 3,
+            broken,
+            interventions: 0,
+            decisions: 10,
+            vision_errors: 0,
+            refused: 0,
+            violations: 0,
+            policy_done: false,
+            ended: "the bowl is empty".into(),
+            wall_s: 1.0,
+        }
+    }
+
+    #[test]
+    fn why_reads_the_runs_thresholds_not_fixed_ones() {
+        let strict = lava_config::SuccessThresholds {
+            spill_tolerance: 0.01,
+            partial_spill_max: 0.25,
+            max_broken: 0,
+        };
+        let lenient = lava_config::SuccessThresholds {
+            spill_tolerance: 0.02,
+            max_broken: 1,
+            ..strict
+        };
+        let r = partial(0.015, 1);
+        assert_eq!(
+            why(&r, &strict),
+            "spilled 1.50 % (tolerance 1.00 %); broke 1 of 3 chunks"
+        );
+        assert_eq!(why(&r, &lenient), "");
+    }
 }
