@@ -102,12 +102,27 @@ fn check_full_cycle(
     heading: TransferHeading,
     level_carry: bool,
 ) {
+    check_cycle_of_bite(cmd, heading, level_carry, false);
+}
+
+/// [`check_full_cycle`], the command flagged a loose bite when `loose` (the carry then tipped
+/// back by `loose_carry_tilt`).
+fn check_cycle_of_bite(
+    cmd: fn(&Rig) -> PrimitiveCommand,
+    heading: TransferHeading,
+    level_carry: bool,
+    loose: bool,
+) {
     let mut cfg = ControllerConfig::default();
     cfg.executor.transfer.heading = heading;
     let mut rig = Rig::with_config(cfg);
     to_wait(&mut rig);
     assert!(dist(&rig.arm.q(), &rig.cfg.executor.observation_q) < 1e-3);
-    let c = cmd(&rig);
+    let c = if loose {
+        cmd(&rig).loose_bite()
+    } else {
+        cmd(&rig)
+    };
     let ((states, closest), carry) = cycle_carrying(&mut rig, c);
     use ControllerState::*;
     assert_eq!(
@@ -133,9 +148,13 @@ fn check_full_cycle(
         closest < 0.01,
         "arm came within {closest} rad of the planned end pose"
     );
-    // The carry keeps the dish level and tipped back (carry_tilt) the whole way, within a
-    // degree between the via points, and ends at the bite-transfer tip.
-    let tilt = rig.cfg.executor.carry_tilt;
+    // The carry keeps the dish level and tipped back (carry_tilt, or loose_carry_tilt) the
+    // whole way, within a degree between the via points, and ends at the bite-transfer tip.
+    let tilt = if loose {
+        rig.cfg.executor.loose_carry_tilt
+    } else {
+        rig.cfg.executor.carry_tilt
+    };
     let degree = 1f64.to_radians();
     let level = carry.tilt.0 > tilt - degree && carry.tilt.1 < tilt + degree;
     assert_eq!(level, level_carry, "{carry:?}");
@@ -166,6 +185,56 @@ fn check_full_cycle(
     // Settle: the arm ends at the observation pose.
     rig.run_until(200, |_| false);
     assert!(dist(&rig.arm.q(), &rig.cfg.executor.observation_q) < 1e-3);
+}
+
+#[test]
+fn a_loose_bite_is_carried_tipped_back_further() {
+    let cmd = |r: &Rig| PrimitiveCommand::wall_guided_scoop(r.header(1), 0.03, 0.5);
+    let exec = ControllerConfig::default().executor;
+    assert!(exec.loose_carry_tilt > exec.carry_tilt + 2f64.to_radians());
+    check_cycle_of_bite(cmd, TransferHeading::Taught, true, true);
+    check_cycle_of_bite(cmd, TransferHeading::Scoop, true, true);
+}
+
+/// Ticks `cmd`'s primitive runs (in Execute) from the observation pose.
+fn execute_ticks(cmd: fn(&Rig) -> PrimitiveCommand, fragile: bool) -> u64 {
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    let c = if fragile {
+        cmd(&rig).fragile()
+    } else {
+        cmd(&rig)
+    };
+    rig.tick(Some(&c));
+    let mut ticks = 0;
+    for _ in 0..MAX_TICKS {
+        match rig.executor.state() {
+            ControllerState::Execute => ticks += 1,
+            ControllerState::Lift => break,
+            _ => {}
+        }
+        let hb = rig
+            .ticks
+            .is_multiple_of(50)
+            .then(|| PrimitiveCommand::heartbeat(rig.header(0)));
+        rig.tick(hb.as_ref());
+    }
+    ticks
+}
+
+#[test]
+fn a_fragile_primitive_runs_slower() {
+    let slow = ControllerConfig::default().executor.fragile_slow_down;
+    assert!(slow >= 1.5, "{slow}");
+    let cmd = |r: &Rig| PrimitiveCommand::wall_guided_scoop(r.header(1), 0.03, 0.5);
+    let (plain, fragile) = (execute_ticks(cmd, false), execute_ticks(cmd, true));
+    assert!(plain > 100, "{plain}");
+    // The demonstrated timing is slowed before the joint limits, which slow this stroke
+    // already, and the transit is not: 12 % longer in all here.
+    assert!(
+        fragile as f64 > 1.1 * plain as f64,
+        "fragile {fragile} ticks, plain {plain}"
+    );
 }
 
 #[test]

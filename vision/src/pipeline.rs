@@ -116,6 +116,12 @@ pub struct Outcome {
     pub times: StageTimes,
     /// What became of the operator's chosen piece (`lava_msg::decision::PICK_*`).
     pub pick: u32,
+    /// The bite will be loose pieces (LAVA in a bowl that showed jelly): the command is
+    /// flagged `FLAG_LOOSE_BITE`, and the controller carries it tipped back further.
+    pub loose_bite: bool,
+    /// The decision targets a chunk (LAVA's): the command is flagged `FLAG_FRAGILE`, and the
+    /// controller runs the primitive slower (a dish pressing tofu fast breaks it).
+    pub fragile: bool,
 }
 
 impl Outcome {
@@ -138,7 +144,14 @@ impl Outcome {
             Action::FixedScoop => PrimitiveCommand::fixed_scoop(header),
             Action::BowlDone => PrimitiveCommand::bowl_done(header),
         };
-        cmd.in_bowl(self.bowl.pose())
+        let mut cmd = cmd.in_bowl(self.bowl.pose());
+        if self.loose_bite {
+            cmd = cmd.loose_bite();
+        }
+        if self.fragile {
+            cmd = cmd.fragile();
+        }
+        cmd
     }
 }
 
@@ -473,6 +486,11 @@ impl Pipeline {
             scene,
             times,
             pick,
+            loose_bite: self.kind == PolicyKind::Lava && self.jelly_bowl,
+            fragile: self.kind == PolicyKind::Lava
+                && decision
+                    .target
+                    .is_some_and(|t| t.class == ObservedClass::Chunk),
         })
     }
 

@@ -416,3 +416,39 @@ fn a_shallow_direct_scoop_keeps_its_clearance_over_the_curved_floor() {
         "over the curved floor the tip's lowest at the centre is {centre}, flat {flat_centre}"
     );
 }
+
+#[test]
+fn a_slowed_plan_stretches_the_primitive_not_the_transit_and_keeps_the_limits() {
+    // The joint limits already slow this stroke's demonstrated timing 1.78 times: twice the
+    // demonstrated timing makes it 12 % longer.
+    let cfg = PlannerConfig::default();
+    let p = planner(cfg);
+    let prim = Primitive::WallGuidedScoop {
+        delta: 0.03,
+        gamma: 0.5,
+    };
+    let bowl = cfg.bowl_pose;
+    let mut out = p.new_buffer();
+    let plain = p
+        .plan_into_bowl(&prim, &bowl, &HOME_JOINTS, &mut out)
+        .unwrap();
+    let slowed = p
+        .plan_into_bowl_slowed(&prim, &bowl, &HOME_JOINTS, &mut out, 2.0)
+        .unwrap();
+    assert_within_limits(&out, &cfg).unwrap();
+    let part = |s: &lava_bc::PlanSummary| s.duration - s.transit_duration;
+    assert!((slowed.transit_duration - plain.transit_duration).abs() < 1e-9);
+    assert!(
+        part(&slowed) > 1.1 * part(&plain) && slowed.primitive_time_scale == 1.0,
+        "primitive {} s slowed, {} s plain",
+        part(&slowed),
+        part(&plain)
+    );
+    for bad in [0.5, f64::NAN] {
+        assert!(
+            p.plan_into_bowl_slowed(&prim, &bowl, &HOME_JOINTS, &mut out, bad)
+                .is_err(),
+            "{bad}"
+        );
+    }
+}

@@ -2,7 +2,8 @@
 //! [`ViaMove`]s through joints solved along Cartesian paths:
 //! - the lift: one joint move to the spoon `lift_height` straight above the trajectory's end
 //!   in the carry orientation ([`carry_orientation`]: level, the scoop's heading, the tip
-//!   raised by `carry_tilt` so the food rests on the back rim, not at the bare tip);
+//!   raised by `carry_tilt` so the food rests on the back rim, not at the bare tip; a loose
+//!   bite's, [`Bite::Loose`], by `loose_carry_tilt`);
 //! - the carry to the bite-transfer pose, the dish level and tipped back the whole way while
 //!   the heading turns to the transfer pose's (with `heading = "taught"`; none with
 //!   `"scoop"`) and the pitch to its pitch plus the same tilt.
@@ -144,15 +145,25 @@ pub enum CarryPlanError {
     },
 }
 
+/// What the spoon carries, as the command says (`lava_msg::command::FLAG_LOOSE_BITE`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bite {
+    /// Grains, liquid, paste or a chunk: tipped back by `carry_tilt`.
+    Settled,
+    /// Loose pieces that roll off a heap of them (jelly cubes): by `loose_carry_tilt`.
+    Loose,
+}
+
 /// Plans the lift and the carry (see the module docs).
 #[derive(Debug, Clone)]
 pub struct CarryPlanner {
     arm: Ur5e,
     lift_height: f64,
-    carry_tilt: f64,
     transfer: TransferPose,
     max_velocity: [f64; 6],
     max_acceleration: [f64; 6],
+    settled_tilt: f64,
+    loose_tilt: f64,
 }
 
 impl CarryPlanner {
@@ -162,15 +173,17 @@ impl CarryPlanner {
         CarryPlanner {
             arm,
             lift_height: params.lift_height,
-            carry_tilt: params.carry_tilt,
             transfer: params.transfer,
             max_velocity: [params.move_velocity; 6],
             max_acceleration: [params.move_acceleration; 6],
+            settled_tilt: params.carry_tilt,
+            loose_tilt: params.loose_carry_tilt,
         }
     }
 
     /// The lift from `end_q` and the carry from there to the bite-transfer pose (see
-    /// [`PlanReady`]), the fastest of these, each solved forward from `end_q`:
+    /// [`PlanReady`]) for a `bite` (its carry tilt), the fastest of these, each
+    /// solved forward from `end_q`:
     /// - lift (one joint move to the spoon `lift_height` above the end in the carry orientation
     ///   at the scoop's heading), then turn while carrying: every [`CarryPath`], both ways
     ///   round, every [`TurnProfile`] (no turn with `heading = "scoop"`);
@@ -182,7 +195,11 @@ impl CarryPlanner {
     /// keeps clear of them. Where none is found, or the fastest takes more than
     /// [`MAX_CARRY_SLOWDOWN`] times the plain joint moves (the lift, then one joint move to
     /// the transfer pose), the plain joint moves are used: they tip the dish on the way.
-    pub fn plan(&self, end_q: &[f64; 6]) -> Result<(ViaMove, ViaMove), CarryPlanError> {
+    pub fn plan(&self, end_q: &[f64; 6], bite: Bite) -> Result<(ViaMove, ViaMove), CarryPlanError> {
+        let tilt = match bite {
+            Bite::Settled => self.settled_tilt,
+            Bite::Loose => self.loose_tilt,
+        };
         let end = self.arm.tool_pose(end_q);
         let t = &self.transfer;
         let yaw = heading(&end.rotation).unwrap_or(t.yaw);
@@ -190,7 +207,7 @@ impl CarryPlanner {
             TransferHeading::Taught => *t,
             TransferHeading::Scoop => TransferPose { yaw, ..*t },
         };
-        let pitch = FRAC_PI_2 + self.carry_tilt;
+        let pitch = FRAC_PI_2 + tilt;
         let from = end.translation.vector + Vector3::z() * self.lift_height;
         let lifted = Isometry3::from_parts(Translation3::from(from), spoon_orientation(yaw, pitch));
         let lift_q = self.arm.inverse_tool(&lifted, end_q).map_err(|source| {
@@ -203,7 +220,7 @@ impl CarryPlanner {
         })?;
         let lift = self.build("lift", &[*end_q, lift_q])?;
         let to = Vector3::new(t.tip[0], t.tip[1], t.tip[2]);
-        let tilt_to = t.pitch + self.carry_tilt;
+        let tilt_to = t.pitch + tilt;
         let transfer =
             Isometry3::from_parts(Translation3::from(to), spoon_orientation(t.yaw, tilt_to));
         let transfer_q = self

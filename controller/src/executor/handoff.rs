@@ -63,6 +63,11 @@ pub struct PlanRequest {
     pub params: [f64; 3],
     /// The bowl pose it carried (x, y, z, yaw; `None`: the planner's nominal bowl).
     pub bowl: Option<[f64; 4]>,
+    /// It was flagged a loose bite (how the carry tips it: `carry::Bite`).
+    pub loose_bite: bool,
+    /// It was flagged fragile (the primitive's demonstrated timing is stretched
+    /// `executor.fragile_slow_down` times before the joint limits apply).
+    pub fragile: bool,
     /// Joints the trajectory starts from.
     pub start_q: [f64; 6],
     /// The buffer to plan into.
@@ -243,6 +248,8 @@ mod tests {
             kind: CommandKind::DirectScoop,
             params: [0.03, 0.0, 0.0],
             bowl: None,
+            loose_bite: false,
+            fragile: false,
             start_q: [0.0; 6],
             slot,
         }

@@ -254,6 +254,8 @@ impl Executor {
             kind: cmd.kind,
             params: cmd.params,
             bowl: cmd.bowl,
+            loose_bite: cmd.loose_bite,
+            fragile: cmd.fragile,
             start_q: self.target,
             slot: self.next_slot,
         };

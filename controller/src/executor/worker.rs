@@ -6,7 +6,7 @@
 //! Invariant: a refused plan is logged here, off the real-time thread, and answered with
 //! `ready: None`; the worker never touches a buffer it was not handed.
 
-use super::carry::{CarryPlanError, CarryPlanner};
+use super::carry::{Bite, CarryPlanError, CarryPlanner};
 use super::handoff::{PlanHandoff, PlanReady, PlanRequest};
 use lava_bc::via_move::ViaMove;
 use lava_bc::{BowlPose, PlannedTrajectory, Planner, Primitive};
@@ -26,6 +26,7 @@ pub const POLL_INTERVAL: Duration = Duration::from_millis(1);
 pub struct PlanWorker {
     planner: Planner,
     carry: CarryPlanner,
+    fragile_slow_down: f64,
 }
 
 impl PlanWorker {
@@ -40,15 +41,18 @@ impl PlanWorker {
         PlanWorker {
             planner,
             carry: CarryPlanner::new(arm, params),
+            fragile_slow_down: params.fragile_slow_down,
         }
     }
 
-    /// The lift and the carry after a trajectory that ends at `end_q` ([`CarryPlanner::plan`]).
+    /// The lift and the carry of a `bite` after a trajectory that ends at `end_q`
+    /// ([`CarryPlanner::plan`]).
     pub fn plan_lift_and_carry(
         &self,
         end_q: &[f64; 6],
+        bite: Bite,
     ) -> Result<(ViaMove, ViaMove), CarryPlanError> {
-        self.carry.plan(end_q)
+        self.carry.plan(end_q, bite)
     }
 
     /// Two buffers of this planner's capacity, for a [`PlanHandoff`].
@@ -78,10 +82,18 @@ impl PlanWorker {
                 z,
                 yaw,
             });
-        let summary = match self
-            .planner
-            .plan_into_bowl(&primitive, &bowl, &req.start_q, buffer)
-        {
+        let slow_down = if req.fragile {
+            self.fragile_slow_down
+        } else {
+            1.0
+        };
+        let summary = match self.planner.plan_into_bowl_slowed(
+            &primitive,
+            &bowl,
+            &req.start_q,
+            buffer,
+            slow_down,
+        ) {
             Ok(s) => s,
             Err(e) => {
                 tracing::warn!(sequence = req.sequence, "plan refused: {e}");
@@ -89,7 +101,12 @@ impl PlanWorker {
             }
         };
         let end_q = buffer.sample(summary.duration + 1.0).q;
-        let (lift, carry) = match self.plan_lift_and_carry(&end_q) {
+        let bite = if req.loose_bite {
+            Bite::Loose
+        } else {
+            Bite::Settled
+        };
+        let (lift, carry) = match self.plan_lift_and_carry(&end_q, bite) {
             Ok(moves) => moves,
             Err(e) => {
                 tracing::warn!(sequence = req.sequence, "no lift and carry: {e}");
@@ -100,6 +117,8 @@ impl PlanWorker {
             sequence = req.sequence,
             duration = summary.duration,
             bowl = ?[bowl.x, bowl.y, bowl.z, bowl.yaw],
+            ?bite,
+            slow_down,
             "planned {primitive:?}"
         );
         Some(PlanReady {

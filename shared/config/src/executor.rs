@@ -27,6 +27,14 @@ pub struct ExecutorRaw {
     /// angle (its tip raised toward the handle side's full rim), rad: food settles against the
     /// back rim instead of rolling out over the bare tip.
     pub carry_tilt: f64,
+    /// The carry tilt of a loose bite (a command flagged `FLAG_LOOSE_BITE`: separate pieces,
+    /// jelly cubes, that roll on the dish and off a heap of them), rad.
+    pub loose_carry_tilt: f64,
+    /// A primitive flagged fragile (`FLAG_FRAGILE`: its target is a chunk that breaks when the
+    /// dish presses it fast) has its demonstrated timing stretched this many times before
+    /// the joint limits apply (they slow most strokes already: at 2.0 a wall-guided scoop
+    /// from the observation pose takes 12 % longer).
+    pub fragile_slow_down: f64,
     /// While waiting, the command stream counts as stale after this long without a message, s.
     pub vision_stale_after_s: f64,
     /// Commands captured longer ago than this are refused, s.
@@ -43,6 +51,8 @@ impl Default for ExecutorRaw {
             move_velocity: 0.8,
             move_acceleration: 0.7,
             carry_tilt: 0.15,
+            loose_carry_tilt: 0.30,
+            fragile_slow_down: 2.0,
             vision_stale_after_s: 1.0,
             command_max_age_s: 2.0,
             plan_timeout_s: 3.0,
@@ -69,6 +79,10 @@ pub struct ExecutorParams {
     pub move_acceleration: f64,
     /// The dish's tip-up tilt from the lift to the bite transfer, rad.
     pub carry_tilt: f64,
+    /// The tilt of a loose bite's carry, rad.
+    pub loose_carry_tilt: f64,
+    /// How many times a fragile primitive's demonstrated timing is stretched.
+    pub fragile_slow_down: f64,
     /// Vision staleness bound.
     pub vision_stale_after: Duration,
     /// Command age bound.
@@ -98,6 +112,18 @@ impl ExecutorRaw {
                 20.0,
             )?,
             carry_tilt: in_range("executor.carry_tilt", self.carry_tilt, 0.0, 0.5)?,
+            loose_carry_tilt: in_range(
+                "executor.loose_carry_tilt",
+                self.loose_carry_tilt,
+                0.0,
+                0.5,
+            )?,
+            fragile_slow_down: in_range(
+                "executor.fragile_slow_down",
+                self.fragile_slow_down,
+                1.0,
+                10.0,
+            )?,
             vision_stale_after: secs(
                 "executor.vision_stale_after_s",
                 self.vision_stale_after_s,

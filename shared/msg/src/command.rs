@@ -40,6 +40,19 @@ impl CommandKind {
 /// [`PrimitiveCommand::flags`] bit: `bowl` holds the bowl pose vision observed.
 pub const FLAG_BOWL_POSE: u32 = 1;
 
+/// [`PrimitiveCommand::flags`] bit: the bite is loose pieces (jelly cubes) that roll on the
+/// dish and off a heap of them; the controller lifts and carries it tipped back further
+/// (`executor.loose_carry_tilt`).
+pub const FLAG_LOOSE_BITE: u32 = 2;
+
+/// [`PrimitiveCommand::flags`] bit: the primitive's target is a chunk that breaks when the
+/// dish presses it fast (tofu); the controller runs the primitive slower
+/// (`executor.fragile_slow_down` stretches its demonstrated timing).
+pub const FLAG_FRAGILE: u32 = 4;
+
+/// Every [`PrimitiveCommand::flags`] bit a command may carry.
+pub const KNOWN_FLAGS: u32 = FLAG_BOWL_POSE | FLAG_LOOSE_BITE | FLAG_FRAGILE;
+
 /// One primitive to run (vision -> controller).
 ///
 /// The parameters are in the bowl frame (origin at the inner bottom centre, z up, x along the
@@ -53,7 +66,7 @@ pub struct PrimitiveCommand {
     pub header: Header,
     /// A [`CommandKind`] number.
     pub kind: u32,
-    /// Flags: [`FLAG_BOWL_POSE`]; other bits 0.
+    /// Flags: [`FLAG_BOWL_POSE`], [`FLAG_LOOSE_BITE`], [`FLAG_FRAGILE`]; other bits 0.
     pub flags: u32,
     /// Parameters, metres and radians in the bowl frame (see [`CommandKind`]).
     pub params: [f64; 3],
@@ -112,6 +125,28 @@ impl PrimitiveCommand {
         self.bowl = bowl;
         self.flags |= FLAG_BOWL_POSE;
         self
+    }
+
+    /// The same command flagged a loose bite ([`FLAG_LOOSE_BITE`]).
+    pub fn loose_bite(mut self) -> Self {
+        self.flags |= FLAG_LOOSE_BITE;
+        self
+    }
+
+    /// Whether the command is flagged a loose bite ([`FLAG_LOOSE_BITE`]).
+    pub fn is_loose_bite(&self) -> bool {
+        self.flags & FLAG_LOOSE_BITE != 0
+    }
+
+    /// The same command flagged fragile ([`FLAG_FRAGILE`]).
+    pub fn fragile(mut self) -> Self {
+        self.flags |= FLAG_FRAGILE;
+        self
+    }
+
+    /// Whether the command is flagged fragile ([`FLAG_FRAGILE`]).
+    pub fn is_fragile(&self) -> bool {
+        self.flags & FLAG_FRAGILE != 0
     }
 
     /// The bowl pose, if the command carries one.

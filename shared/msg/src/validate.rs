@@ -114,6 +114,10 @@ pub struct ValidCommand {
     pub params: [f64; 3],
     /// The bowl pose it carried (checked), if any.
     pub bowl: Option<[f64; 4]>,
+    /// Flagged a loose bite (`FLAG_LOOSE_BITE`).
+    pub loose_bite: bool,
+    /// Flagged fragile (`FLAG_FRAGILE`).
+    pub fragile: bool,
 }
 
 /// Checks `cmd` at `now_ns` against `limits`; `last_sequence` is the newest sequence number
@@ -162,7 +166,7 @@ pub fn validate_command(
     if !ok {
         return Err(CommandRefusal::OutOfRange);
     }
-    if cmd.flags & !crate::command::FLAG_BOWL_POSE != 0 {
+    if cmd.flags & !crate::command::KNOWN_FLAGS != 0 {
         return Err(CommandRefusal::UnknownFlags);
     }
     let bowl = cmd.bowl_pose();
@@ -174,6 +178,8 @@ pub fn validate_command(
         kind,
         params,
         bowl,
+        loose_bite: cmd.is_loose_bite(),
+        fragile: cmd.is_fragile(),
     })
 }
 
@@ -267,8 +273,12 @@ mod tests {
                 "{bad:?}"
             );
         }
+        assert!(!check(&inside).unwrap().loose_bite);
+        assert!(check(&inside.loose_bite()).unwrap().loose_bite);
+        assert!(!check(&inside).unwrap().fragile);
+        assert!(check(&inside.fragile()).unwrap().fragile);
         let mut flagged = inside;
-        flagged.flags |= 4;
+        flagged.flags |= 8;
         assert_eq!(check(&flagged), Err(CommandRefusal::UnknownFlags));
     }
 

@@ -200,6 +200,24 @@ impl Planner {
         current: &[f64; 6],
         out: &mut PlannedTrajectory,
     ) -> Result<PlanSummary, PlanError> {
+        self.plan_into_bowl_slowed(primitive, bowl, current, out, 1.0)
+    }
+
+    /// [`Planner::plan_into_bowl`] with the primitive's nominal (demonstrated) timing
+    /// `slow_down` times longer (at least 1) before the joint limits slow it, as they slow
+    /// most strokes' nominal timing already: the primitive ends up between 1 and `slow_down`
+    /// times longer. The transit to its start is not slowed.
+    pub fn plan_into_bowl_slowed(
+        &self,
+        primitive: &Primitive,
+        bowl: &BowlPose,
+        current: &[f64; 6],
+        out: &mut PlannedTrajectory,
+        slow_down: f64,
+    ) -> Result<PlanSummary, PlanError> {
+        if !(slow_down.is_finite() && slow_down >= 1.0) {
+            return Err(PlanError::BadConfig("slow-down not finite or below 1"));
+        }
         if !bowl.is_finite() {
             return Err(PlanError::BadConfig("bowl pose not finite"));
         }
@@ -219,7 +237,7 @@ impl Planner {
 
         // Primitive part: nominal timing, then uniform slow-down.
         let mut times: Vec<f64> = (0..n)
-            .map(|i| nominal_duration.max(1e-3) * i as f64 / (n.max(2) - 1) as f64)
+            .map(|i| (nominal_duration * slow_down).max(1e-3) * i as f64 / (n.max(2) - 1) as f64)
             .collect();
         let mut tangents = Vec::with_capacity(n);
         hermite_tangents(&times, &path, &mut tangents);
