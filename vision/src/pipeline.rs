@@ -14,9 +14,9 @@ use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision}
 use crate::policy::{
     build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, food_is_deep, jelly_sweep,
     jelly_turn, marks_deep_bowl, shows_jelly, shows_sparse_layer, sweep_sparse_layer, vary_stuck,
-    Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, LavaLow, LavaLowParams,
-    Observation, ObservedClass, PolicyKind, PolicyParams, Scene, SceneError, SceneParams,
-    StuckChunks, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP, SPARSE_SCOOP,
+    Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, Food, LavaLow,
+    LavaLowParams, Observation, ObservedClass, PolicyKind, PolicyParams, Scene, SceneError,
+    SceneParams, StuckChunks, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP, SPARSE_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -119,8 +119,9 @@ pub struct Outcome {
     /// The bite will be loose pieces (LAVA in a bowl that showed jelly): the command is
     /// flagged `FLAG_LOOSE_BITE`, and the controller carries it tipped back further.
     pub loose_bite: bool,
-    /// The decision targets a chunk (LAVA's): the command is flagged `FLAG_FRAGILE`, and the
-    /// controller runs the primitive slower (a dish pressing tofu fast breaks it).
+    /// The decision targets a chunk TargetNet named tofu ([`FRAGILE_CLASSES`], LAVA's only): the
+    /// command is flagged `FLAG_FRAGILE`, and the controller runs the primitive slower (a dish
+    /// pressing tofu fast breaks it).
     pub fragile: bool,
 }
 
@@ -477,6 +478,8 @@ impl Pipeline {
                 || (self.jelly_bowl && decision.why == HIDDEN_SCOOP);
             (turned(self.turning(decision), self.refused_in_a_row), None)
         };
+        let fragile = self.kind == PolicyKind::Lava
+            && decision.target.is_some_and(|t| is_fragile(&t, &detections));
         Ok(Outcome {
             decision,
             bowl,
@@ -487,10 +490,7 @@ impl Pipeline {
             times,
             pick,
             loose_bite: self.kind == PolicyKind::Lava && self.jelly_bowl,
-            fragile: self.kind == PolicyKind::Lava
-                && decision
-                    .target
-                    .is_some_and(|t| t.class == ObservedClass::Chunk),
+            fragile,
         })
     }
 
@@ -573,14 +573,11 @@ impl Pipeline {
                 what: "score",
             });
         }
-        let observations: Vec<Observation> = detections
-            .iter()
-            .filter_map(|d| {
-                ObservedClass::from_name(&d.class).map(|class| Observation {
-                    class,
-                    score: d.score,
-                    mask: &d.mask,
-                })
+        let observations: Vec<Observation> = observed(detections)
+            .map(|(d, class)| Observation {
+                class,
+                score: d.score,
+                mask: &d.mask,
             })
             .collect();
         match build_scene(&observations, view, &self.geometry, &self.scene) {
@@ -602,6 +599,27 @@ impl Pipeline {
             Err(e) => Err(DecideError::Scene(e)),
         }
     }
+}
+
+/// TargetNet's classes whose chunks break under a dish pressing them fast (fruit pieces are
+/// rigid: in the simulated world only tofu breaks, and a slower stroke only costs time).
+pub const FRAGILE_CLASSES: [&str; 1] = ["tofu"];
+
+/// The detections the policy uses and their classes, in the order of the scene's observations:
+/// a [`Food`]'s `index` is its place here.
+fn observed(detections: &[Detection]) -> impl Iterator<Item = (&Detection, ObservedClass)> {
+    detections
+        .iter()
+        .filter_map(|d| ObservedClass::from_name(&d.class).map(|class| (d, class)))
+}
+
+/// Whether `target` is a chunk TargetNet named one of [`FRAGILE_CLASSES`] in `detections`
+/// (the frame its scene came from).
+fn is_fragile(target: &Food, detections: &[Detection]) -> bool {
+    target.class == ObservedClass::Chunk
+        && observed(detections)
+            .nth(target.index)
+            .is_some_and(|(d, _)| FRAGILE_CLASSES.contains(&d.class.as_str()))
 }
 
 /// The heading change after `refusals` refusals in a row, rad: 0, then +0.3, -0.3, +0.6,

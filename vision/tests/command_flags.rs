@@ -1,8 +1,8 @@
 //! Which commands carry which flags, with the shipped models through the real ONNX Runtime on
 //! rendered bowls: a loose bite (`FLAG_LOOSE_BITE`: the controller carries it tipped back
 //! further) is LAVA's in a bowl TargetNet shows jelly in, and no other; a fragile primitive
-//! (`FLAG_FRAGILE`: the controller runs it slower) is LAVA's at a chunk (tofu), not at cereal
-//! or jelly. The baselines', which do not tell foods apart, carry neither.
+//! (`FLAG_FRAGILE`: the controller runs it slower) is LAVA's at a chunk TargetNet names tofu,
+//! not at a fruit piece (rigid), cereal or jelly. The baselines', which do not tell foods apart, carry neither.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -29,9 +29,10 @@ fn flags(kind: PolicyKind, food: FoodKind) -> (bool, bool) {
 }
 
 #[test]
-fn lava_flags_jelly_bites_loose_and_primitives_at_chunks_fragile_and_no_others() {
+fn lava_flags_jelly_bites_loose_and_primitives_at_tofu_fragile_and_no_others() {
     assert_eq!(flags(PolicyKind::Lava, FoodKind::Jelly), (true, false));
     assert_eq!(flags(PolicyKind::Lava, FoodKind::Tofu), (false, true));
+    assert_eq!(flags(PolicyKind::Lava, FoodKind::Fruit), (false, false));
     assert_eq!(flags(PolicyKind::Lava, FoodKind::Cereal), (false, false));
     for kind in [PolicyKind::LavaLow, PolicyKind::Fts] {
         for food in [FoodKind::Jelly, FoodKind::Tofu] {

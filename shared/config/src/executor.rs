@@ -31,7 +31,7 @@ pub struct ExecutorRaw {
     /// jelly cubes, that roll on the dish and off a heap of them), rad.
     pub loose_carry_tilt: f64,
     /// A primitive flagged fragile (`FLAG_FRAGILE`: its target is a chunk that breaks when the
-    /// dish presses it fast) has its demonstrated timing stretched this many times before
+    /// dish presses it fast: tofu) has its demonstrated timing stretched this many times before
     /// the joint limits apply (they slow most strokes already: at 2.0 a wall-guided scoop
     /// from the observation pose takes 12 % longer).
     pub fragile_slow_down: f64,

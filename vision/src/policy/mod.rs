@@ -92,9 +92,10 @@
 //! mask (the paper does not say). Every command of LAVA's in a jelly bowl is flagged a loose
 //! bite (`pipeline::Outcome::loose_bite`, `FLAG_LOOSE_BITE`): the controller carries it tipped
 //! back further (`executor.loose_carry_tilt`), for cubes roll off a heaped level dish.
-//! Every command of LAVA's at a chunk is flagged fragile (`pipeline::Outcome::fragile`,
-//! `FLAG_FRAGILE`): the controller runs it slower (`executor.fragile_slow_down`), for a dish
-//! landing fast on a crowded tofu chunk breaks it.
+//! Every command of LAVA's at a chunk TargetNet names tofu is flagged fragile
+//! (`pipeline::Outcome::fragile`, `FLAG_FRAGILE`): the controller runs it slower
+//! (`executor.fragile_slow_down`), for a dish landing fast on a crowded tofu chunk breaks it;
+//! fruit pieces are rigid and go at full speed.
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
