@@ -244,6 +244,15 @@ fn wall_guided_scoop_runs_a_full_cycle() {
     check_full_cycle(cmd, TransferHeading::Taught, true);
 }
 
+/// A stroke toward the wall at 135 degrees to the scoop heading (a sparse last layer's, a
+/// jelly bowl's turned heading) is still carried level: from its heading the level carry takes
+/// 2.6 times the plain moves, within `carry::MAX_CARRY_SLOWDOWN`.
+#[test]
+fn a_stroke_at_a_turned_heading_is_still_carried_level() {
+    let cmd = |r: &Rig| PrimitiveCommand::wall_guided_scoop(r.header(1), 0.0, -0.785);
+    check_full_cycle(cmd, TransferHeading::Scoop, true);
+}
+
 #[test]
 fn align_runs_a_full_cycle() {
     let cmd = |r: &Rig| PrimitiveCommand::align(r.header(1), 0.03, 1.0, 0.02);

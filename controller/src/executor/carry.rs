@@ -32,7 +32,11 @@ pub const CARRY_VIA_POINTS: usize = MAX_VIA_POINTS;
 /// configuration along the path, and the plan is refused.
 pub const MAX_VIA_STEP: f64 = 0.8;
 /// The most a carry that keeps the dish level may take over the plain joint moves, times.
-pub const MAX_CARRY_SLOWDOWN: f64 = 1.6;
+/// From a stroke at 135 degrees to the scoop heading (a sparse last layer's, a jelly bowl's)
+/// the level carry passes near a wrist singularity and takes 2.6 times the plain moves (11.8
+/// against 4.6 s); at 1.6 the plain move was used, tipped the dish tip-down on the way and
+/// rolled the bite off it (soup-tofu bowl 0 of seed 20261251 spilled its last 2.9 %).
+pub const MAX_CARRY_SLOWDOWN: f64 = 3.0;
 /// Shortest lift or carry, s.
 const MIN_VIA_DURATION: f64 = 0.2;
 
@@ -276,7 +280,16 @@ impl CarryPlanner {
         let plain_time = plain.0.duration() + plain.1.duration();
         Ok(match best {
             Some(b) if b.0.duration() + b.1.duration() <= MAX_CARRY_SLOWDOWN * plain_time => b,
-            _ => plain,
+            b => {
+                let level_s = b.map(|(l, c)| l.duration() + c.duration());
+                tracing::debug!(
+                    yaw,
+                    plain_s = plain_time,
+                    ?level_s,
+                    "no level carry within {MAX_CARRY_SLOWDOWN} times the plain moves: the dish tips on the way"
+                );
+                plain
+            }
         })
     }
 
