@@ -13,8 +13,7 @@
 use lava_config::{FoodKind, WorkcellConfig, WorldConfig};
 use lava_msg::frame::{FRAME_BYTES, FRAME_HEIGHT, FRAME_WIDTH};
 use lava_msg::{ports, CameraFrame, Header, VisionState};
-use lava_sim::camera::{CameraModel, Frame, Randomisation};
-use lava_sim::scene::BowlWorld;
+use lava_sim::camera::Frame;
 use lava_system_tests::controller::{scratch, ControllerProcess, Watch};
 use lava_system_tests::faults::FaultRow;
 use lava_system_tests::vision::{VisionProcess, VisionWatch};
@@ -27,15 +26,8 @@ fn tofu_frame() -> Frame {
     let mut cfg = WorldConfig::default();
     cfg.food.kind = FoodKind::Tofu;
     cfg.food.chunks = 2;
-    let mut w = BowlWorld::new(&cfg).unwrap();
-    w.settle(100);
     let flange = lava_kinematics::forward(&WorkcellConfig::default().observation_q);
-    Frame::capture(
-        &w,
-        &CameraModel::new(&cfg.camera),
-        &flange,
-        &Randomisation::none(),
-    )
+    Frame::of_settled_bowl(&cfg, 100, &flange).unwrap()
 }
 
 /// Publishes `frame` as a `CameraFrame` with the given size fields and pose, one byte changed

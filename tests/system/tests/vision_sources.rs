@@ -12,8 +12,7 @@
 )]
 
 use lava_config::{FoodKind, WorkcellConfig, WorldConfig};
-use lava_sim::camera::{CameraModel, Frame, Randomisation};
-use lava_sim::scene::BowlWorld;
+use lava_sim::camera::Frame;
 use lava_system_tests::controller::{scratch, ControllerProcess, Watch};
 use lava_system_tests::vision::VisionProcess;
 use lava_system_tests::SimProcess;
@@ -30,11 +29,8 @@ fn rendered_frame() -> Frame {
     cfg.food.kind = FoodKind::Tofu;
     cfg.food.chunks = 2;
     cfg.food.chunk_positions = vec![[0.035, 0.0], [-0.01, -0.01]];
-    let mut w = BowlWorld::new(&cfg).unwrap();
-    w.settle(150);
-    let cam = CameraModel::new(&cfg.camera);
     let flange = lava_kinematics::forward(&WorkcellConfig::default().observation_q);
-    Frame::capture(&w, &cam, &flange, &Randomisation::none())
+    Frame::of_settled_bowl(&cfg, 150, &flange).unwrap()
 }
 
 /// Writes `seconds` of `frame` at 10 fps as a lossless FFV1 AVI.

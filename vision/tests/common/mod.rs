@@ -4,8 +4,7 @@
 #![allow(dead_code, clippy::unwrap_used)]
 
 use lava_config::{FoodKind, WorkcellConfig, WorldConfig};
-use lava_sim::camera::{CameraModel, Frame, Randomisation};
-use lava_sim::scene::BowlWorld;
+use lava_sim::camera::Frame;
 use lava_vision::camera_pose::camera_pose;
 use lava_vision::pipeline::FrameView;
 use lava_vision::runtime::Runtime;
@@ -23,15 +22,8 @@ pub fn render(kind: FoodKind) -> Frame {
     cfg.food.kind = kind;
     cfg.food.chunks = if kind.has_chunks() { 2 } else { 0 };
     cfg.food.depth = if kind.has_depth() { 0.04 } else { 0.0 };
-    let mut w = BowlWorld::new(&cfg).unwrap();
-    w.settle(100);
     let flange = lava_kinematics::forward(&WorkcellConfig::default().observation_q);
-    Frame::capture(
-        &w,
-        &CameraModel::new(&cfg.camera),
-        &flange,
-        &Randomisation::none(),
-    )
+    Frame::of_settled_bowl(&cfg, 100, &flange).unwrap()
 }
 
 /// `f` as the pipeline sees it, with sequence (and capture time) `sequence`.

@@ -176,6 +176,24 @@ impl Snapshot {
 }
 
 impl Frame {
+    /// The bowl of `cfg` built, settled `steps` physics steps and seen undisturbed (no
+    /// randomisation) by `cfg`'s camera on a flange at `flange`: the frame a test of what
+    /// vision makes of a set-up starts from.
+    pub fn of_settled_bowl(
+        cfg: &lava_config::WorldConfig,
+        steps: usize,
+        flange: &Isometry3<f64>,
+    ) -> Result<Frame, crate::scene::SceneError> {
+        let mut world = BowlWorld::new(cfg)?;
+        world.settle(steps);
+        Ok(Frame::capture(
+            &world,
+            &CameraModel::new(&cfg.camera),
+            flange,
+            &Randomisation::none(),
+        ))
+    }
+
     /// Renders the world from the camera on a flange at `flange` (base frame).
     pub fn capture(
         world: &BowlWorld,
