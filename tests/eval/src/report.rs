@@ -50,9 +50,18 @@ fn table(out: &mut String, rows: &[Summary], group: &str) {
     }
 }
 
-/// The goals of issue 12, checked; one line per miss.
+/// The goals of issue 12, checked; one line per miss (a baseline with no bowls in the run is
+/// one: LAVA was not compared with it).
 fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
     let mut out = Vec::new();
+    for b in [PolicyKind::LavaLow, PolicyKind::Fts] {
+        if !rows.iter().any(|r| r.policy == b.name()) {
+            out.push(format!(
+                "No {} bowls in this run: LAVA is not compared with it.",
+                b.name()
+            ));
+        }
+    }
     let lava: Vec<&BowlRow> = rows.iter().filter(|r| r.policy == "lava").collect();
     if !lava.is_empty() {
         let rate =
@@ -278,5 +287,20 @@ mod tests {
             "spilled 1.50 % (tolerance 1.00 %); broke 1 of 3 chunks"
         );
         assert_eq!(why(&r, &lenient), "");
+    }
+
+    #[test]
+    fn a_run_without_baselines_does_not_meet_the_comparison_goals() {
+        let mut ok = partial(0.0, 0);
+        ok.outcome = "success".into();
+        let rows = [ok];
+        let families = summarise(&rows, |r| r.family.clone());
+        assert_eq!(
+            misses(&rows, &families),
+            [
+                "No lava-low bowls in this run: LAVA is not compared with it.",
+                "No fts bowls in this run: LAVA is not compared with it."
+            ]
+        );
     }
 }
