@@ -335,8 +335,10 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         bar.finish();
         if let Ok(mut slot) = first_error.lock() {
             if slot.is_none() {
+                let command = std::env::args().collect::<Vec<_>>().join(" ");
                 let info = RunInfo {
-                    command: std::env::args().collect::<Vec<_>>().join(" "),
+                    runs: vec![command.clone()],
+                    command,
                     seed: args.seed,
                     wall_s: started.elapsed().as_secs_f64(),
                     jobs: args.jobs,

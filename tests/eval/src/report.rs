@@ -14,11 +14,15 @@ use std::path::Path;
 /// How the sweep was run.
 #[derive(Debug, Clone)]
 pub struct RunInfo {
-    /// The command line.
+    /// The command line that wrote the folder (`lava-eval run ...` or `lava-eval merge ...`).
     pub command: String,
+    /// The `lava-eval run` command lines whose rows the folder holds, each once: a run's own
+    /// command, or for a merge its inputs' runs (a merge of merges names the runs, not the
+    /// merges in between).
+    pub runs: Vec<String>,
     /// The sweep seed.
     pub seed: u64,
-    /// Wall time of the sweep, s (0 for merged results).
+    /// Wall time of the sweep, s (a merge: its inputs' wall times summed; 0: unknown).
     pub wall_s: f64,
     /// Jobs.
     pub jobs: usize,
@@ -176,6 +180,42 @@ fn lava_failures(rows: &[BowlRow], success: &lava_config::SuccessThresholds) -> 
         .collect()
 }
 
+/// The report's first paragraph: the command, the sweep, and for a merge the runs it joins.
+fn produced_by(out: &mut String, rows: &[BowlRow], info: &RunInfo) {
+    let joins = info.runs.iter().any(|r| *r != info.command);
+    let wall = match (info.wall_s > 0.0, joins) {
+        (false, _) => String::new(),
+        (true, false) => format!(", {:.0} s wall time", info.wall_s),
+        (true, true) => format!(", {:.0} s wall time summed over the runs", info.wall_s),
+    };
+    let _ = write!(
+        out,
+        "Produced by `{}` (sweep seed {}, {} bowls, {} jobs{wall})",
+        info.command,
+        info.seed,
+        rows.len(),
+        info.jobs,
+    );
+    if joins {
+        let n = info.runs.len();
+        let _ = writeln!(
+            out,
+            " from the rows of {n} run{}:\n",
+            if n == 1 { "" } else { "s" }
+        );
+        for r in &info.runs {
+            let _ = writeln!(out, "- `{r}`");
+        }
+        let _ = writeln!(out);
+    } else {
+        let _ = write!(out, ". ");
+    }
+    let _ = writeln!(
+        out,
+        "Every figure below is computed from `bowls.csv` beside this file; `summary.csv` has them per set-up.\n"
+    );
+}
+
 /// Writes `report.md` into `dir`.
 pub fn write_report(
     dir: &Path,
@@ -188,15 +228,7 @@ pub fn write_report(
         out,
         "# LAVA against its baselines, in the simulated bowl world\n"
     );
-    let _ = writeln!(
-        out,
-        "Produced by `{}` (sweep seed {}, {} bowls, {} jobs{}). Every figure below is computed from `bowls.csv` beside this file; `summary.csv` has them per set-up.\n",
-        info.command,
-        info.seed,
-        rows.len(),
-        info.jobs,
-        if info.wall_s > 0.0 { format!(", {:.0} s wall time", info.wall_s) } else { String::new() }
-    );
+    produced_by(&mut out, rows, info);
     let _ = writeln!(
         out,
         "Success as the paper defines it (`[success]` of `config/world.toml`): the bowl cleared by bites (food left in the bowl at most the world's `cleared_fraction`), without spillage (at most {} of the food) and with at most {} broken chunks; partial: cleared with more spillage (at most {}) or breakage; failure: not cleared within the budget, or cleared by spilling. A bite is what the spoon holds at the bite-transfer pose; it leaves the world.\n",
@@ -267,6 +299,33 @@ mod tests {
             ended: "the bowl is empty".into(),
             wall_s: 1.0,
         }
+    }
+
+    fn info(command: &str, runs: &[&str]) -> RunInfo {
+        RunInfo {
+            command: command.into(),
+            runs: runs.iter().map(|r| (*r).to_owned()).collect(),
+            seed: 5,
+            wall_s: 60.0,
+            jobs: 2,
+            success: lava_config::WorldConfig::default().success,
+        }
+    }
+
+    #[test]
+    fn a_merge_lists_its_runs_each_as_a_command_line() {
+        let rows = [partial(0.0, 0)];
+        let mut out = String::new();
+        let run = "lava-eval run --seed 5 --out a";
+        produced_by(&mut out, &rows, &info(run, &[run]));
+        assert!(
+            out.starts_with("Produced by `lava-eval run --seed 5 --out a` (sweep seed 5, 1 bowls, 2 jobs, 60 s wall time). Every"),
+            "{out}"
+        );
+        let mut out = String::new();
+        let runs = [run, "lava-eval run --seed 5 --policies fts --out b"];
+        produced_by(&mut out, &rows, &info("lava-eval merge a b --out m", &runs));
+        assert!(out.contains("summed over the runs) from the rows of 2 runs:\n\n- `lava-eval run --seed 5 --out a`\n- `lava-eval run --seed 5 --policies fts --out b`\n"), "{out}");
     }
 
     #[test]
