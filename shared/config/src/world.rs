@@ -123,7 +123,9 @@ pub struct WorldFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SuccessRaw {
-    /// Spillage up to this fraction of the food still counts as none (a stray grain).
+    /// Spillage up to this fraction of the food still counts as none. At 1 %: two to four
+    /// grains or droplets of a 4 or 5.5 cm fill, but less than one of a 2 cm fill (one grain
+    /// or droplet there is about 1.02 %), where any spill makes a bowl partial.
     pub spill_tolerance: f64,
     /// A cleared bowl with more spillage than this fraction is a failure, not a partial success.
     pub partial_spill_max: f64,

@@ -56,7 +56,7 @@ pub struct Tally {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Outcome {
-    /// Cleared by bites, no spillage (beyond a stray grain), no breakage.
+    /// Cleared by bites, no spillage (beyond `spill_tolerance` of the food), no breakage.
     Success,
     /// Cleared, with some spillage or breakage.
     Partial,
