@@ -54,8 +54,26 @@ fn table(out: &mut String, rows: &[Summary], group: &str) {
     }
 }
 
+/// A spilled fraction as a percentage of the food, fine enough to tell a grain from none.
+fn pct_spill(v: f64) -> String {
+    format!("{:.3} %", v * 100.0)
+}
+
+/// The mean time to clear of `policy`'s cleared bowls (success or partial) of food family
+/// `family`, s; `None` when it cleared none.
+fn cleared_time(rows: &[BowlRow], family: &str, policy: &str) -> Option<f64> {
+    let t: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.family == family && r.policy == policy && r.cleared)
+        .map(|r| r.time_s)
+        .collect();
+    (!t.is_empty()).then(|| t.iter().sum::<f64>() / t.len() as f64)
+}
+
 /// The goals of issue 12, checked; one line per miss (a baseline with no bowls in the run is
-/// one: LAVA was not compared with it).
+/// one: LAVA was not compared with it). "Ahead" is strict: a tie (both succeed on every bowl,
+/// both spill the same) is a miss and says so. Time is compared where the baseline clears at
+/// all, over each policy's cleared bowls only (a bowl not cleared ran to the budget).
 fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
     let mut out = Vec::new();
     for b in [PolicyKind::LavaLow, PolicyKind::Fts] {
@@ -93,37 +111,42 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
         };
         for b in [PolicyKind::LavaLow, PolicyKind::Fts] {
             let Some(o) = of(b) else { continue };
-            if l.success.mean <= o.success.mean && o.success.mean > 0.0 {
+            let name = b.name();
+            if l.success.mean >= 1.0 && o.success.mean >= 1.0 {
                 out.push(format!(
-                    "{g}: LAVA's success {:.2} is not above {}'s {:.2}.",
-                    l.success.mean,
-                    b.name(),
-                    o.success.mean
+                    "{g}: LAVA and {name} both succeed on every bowl (a tie, not ahead)."
+                ));
+            } else if l.success.mean <= o.success.mean && o.success.mean > 0.0 {
+                out.push(format!(
+                    "{g}: LAVA's success {:.2} is not above {name}'s {:.2}.",
+                    l.success.mean, o.success.mean
                 ));
             }
             if l.spillage.mean > o.spillage.mean {
                 out.push(format!(
-                    "{g}: LAVA spills {:.4}, more than {}'s {:.4}.",
-                    l.spillage.mean,
-                    b.name(),
-                    o.spillage.mean
+                    "{g}: LAVA spills {} of the food, more than {name}'s {}.",
+                    pct_spill(l.spillage.mean),
+                    pct_spill(o.spillage.mean)
+                ));
+            } else if l.spillage.mean == o.spillage.mean {
+                out.push(format!(
+                    "{g}: LAVA spills {} of the food, as {name} does (a tie, not ahead).",
+                    pct_spill(l.spillage.mean)
                 ));
             }
             if l.breakage.mean > o.breakage.mean {
                 out.push(format!(
-                    "{g}: LAVA breaks {:.2}, more than {}'s {:.2}.",
-                    l.breakage.mean,
-                    b.name(),
-                    o.breakage.mean
+                    "{g}: LAVA breaks {:.2}, more than {name}'s {:.2}.",
+                    l.breakage.mean, o.breakage.mean
                 ));
             }
-            if o.success.mean + o.partial.mean > 0.0 && l.time_s.mean > o.time_s.mean {
-                out.push(format!(
-                    "{g}: LAVA takes {:.0} s, longer than {}'s {:.0} s.",
-                    l.time_s.mean,
-                    b.name(),
-                    o.time_s.mean
-                ));
+            let (mine, theirs) = (cleared_time(rows, g, "lava"), cleared_time(rows, g, name));
+            if let (Some(mine), Some(theirs)) = (mine, theirs) {
+                if mine > theirs {
+                    out.push(format!(
+                        "{g}: LAVA takes {mine:.0} s to clear a bowl, longer than {name}'s {theirs:.0} s."
+                    ));
+                }
             }
         }
     }
@@ -346,6 +369,41 @@ mod tests {
             "spilled 1.50 % (tolerance 1.00 %); broke 1 of 3 chunks"
         );
         assert_eq!(why(&r, &lenient), "");
+    }
+
+    fn row(policy: &str, outcome: &str, time_s: f64, spill_fraction: f64) -> BowlRow {
+        BowlRow {
+            policy: policy.into(),
+            outcome: outcome.into(),
+            cleared: outcome != "failure",
+            time_s,
+            ..partial(spill_fraction, 0)
+        }
+    }
+
+    #[test]
+    fn the_comparison_names_ties_tells_a_grain_from_none_and_times_cleared_bowls() {
+        let rows = [
+            row("lava", "success", 300.0, 0.0001),
+            row("lava", "success", 320.0, 0.0001),
+            row("lava-low", "success", 200.0, 0.00004),
+            row("lava-low", "success", 240.0, 0.00004),
+            row("fts", "failure", 2400.0, 0.0001),
+            row("fts", "partial", 100.0, 0.0001),
+        ];
+        let families = summarise(&rows, |r| r.family.clone());
+        assert_eq!(
+            misses(&rows, &families),
+            [
+                "cereal: LAVA and lava-low both succeed on every bowl (a tie, not ahead).",
+                "cereal: LAVA spills 0.010 % of the food, more than lava-low's 0.004 %.",
+                "cereal: LAVA takes 310 s to clear a bowl, longer than lava-low's 220 s.",
+                "cereal: LAVA spills 0.010 % of the food, as fts does (a tie, not ahead).",
+                // fts's mean over all its bowls (1250 s) is longer than LAVA's; its one
+                // cleared bowl (100 s) is not.
+                "cereal: LAVA takes 310 s to clear a bowl, longer than fts's 100 s."
+            ]
+        );
     }
 
     #[test]
