@@ -56,7 +56,7 @@ fn table(out: &mut String, rows: &[Summary], group: &str) {
 
 /// A spilled fraction as a percentage of the food, fine enough to tell a grain from none.
 fn pct_spill(v: f64) -> String {
-    format!("{:.3} %", v * 100.0)
+    format!("{:.4} %", v * 100.0)
 }
 
 /// The mean time to clear of `policy`'s cleared bowls (success or partial) of food family
@@ -396,9 +396,9 @@ mod tests {
             misses(&rows, &families),
             [
                 "cereal: LAVA and lava-low both succeed on every bowl (a tie, not ahead).",
-                "cereal: LAVA spills 0.010 % of the food, more than lava-low's 0.004 %.",
+                "cereal: LAVA spills 0.0100 % of the food, more than lava-low's 0.0040 %.",
                 "cereal: LAVA takes 310 s to clear a bowl, longer than lava-low's 220 s.",
-                "cereal: LAVA spills 0.010 % of the food, as fts does (a tie, not ahead).",
+                "cereal: LAVA spills 0.0100 % of the food, as fts does (a tie, not ahead).",
                 // fts's mean over all its bowls (1250 s) is longer than LAVA's; its one
                 // cleared bowl (100 s) is not.
                 "cereal: LAVA takes 310 s to clear a bowl, longer than fts's 100 s."
