@@ -70,6 +70,45 @@ fn cleared_time(rows: &[BowlRow], family: &str, policy: &str) -> Option<f64> {
     (!t.is_empty()).then(|| t.iter().sum::<f64>() / t.len() as f64)
 }
 
+/// Which of `policy`'s bowls of `family` spilled: how many, and the one that spilled most.
+fn spilled_in(rows: &[BowlRow], family: &str, policy: &str) -> String {
+    let mine: Vec<&BowlRow> = rows
+        .iter()
+        .filter(|r| r.family == family && r.policy == policy)
+        .collect();
+    let spilled = mine.iter().filter(|r| r.spill_fraction > 0.0).count();
+    let most = mine
+        .iter()
+        .max_by(|a, b| a.spill_fraction.total_cmp(&b.spill_fraction));
+    match most {
+        Some(m) if spilled > 0 => format!(
+            "{spilled} of its {} bowls spilled, most {} bowl {}: {}",
+            mine.len(),
+            m.setup,
+            m.bowl,
+            pct_fine(m.spill_fraction)
+        ),
+        _ => format!("none of its {} bowls spilled", mine.len()),
+    }
+}
+
+/// How `policy` cleared its cleared bowls of `family`: successes, and partials with what
+/// made them partial (chunks broken, food spilled).
+fn cleared_as(rows: &[BowlRow], family: &str, policy: &str) -> String {
+    let cleared: Vec<&BowlRow> = rows
+        .iter()
+        .filter(|r| r.family == family && r.policy == policy && r.cleared)
+        .collect();
+    let partial: Vec<&&BowlRow> = cleared.iter().filter(|r| r.outcome != "success").collect();
+    let broke = partial.iter().filter(|r| r.broken > 0).count();
+    format!(
+        "cleared {}: {} succeeded, {} partial, {broke} of them with chunks broken",
+        cleared.len(),
+        cleared.len() - partial.len(),
+        partial.len()
+    )
+}
+
 /// The goals of issue 12, checked; one line per miss (a baseline with no bowls in the run is
 /// one: LAVA was not compared with it). "Ahead" is strict: a tie (both succeed on every bowl,
 /// both spill the same) is a miss and says so. Time is compared where the baseline clears at
@@ -124,9 +163,10 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
             }
             if l.spillage.mean > o.spillage.mean {
                 out.push(format!(
-                    "{g}: LAVA spills {} of the food, more than {name}'s {}.",
+                    "{g}: LAVA spills {} of the food, more than {name}'s {} ({}).",
                     pct_spill(l.spillage.mean),
-                    pct_spill(o.spillage.mean)
+                    pct_spill(o.spillage.mean),
+                    spilled_in(rows, g, "lava")
                 ));
             } else if l.spillage.mean == o.spillage.mean {
                 out.push(format!(
@@ -144,7 +184,8 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
             if let (Some(mine), Some(theirs)) = (mine, theirs) {
                 if mine > theirs {
                     out.push(format!(
-                        "{g}: LAVA takes {mine:.0} s to clear a bowl, longer than {name}'s {theirs:.0} s."
+                        "{g}: LAVA takes {mine:.0} s to clear a bowl, longer than {name}'s {theirs:.0} s ({name} {}).",
+                        cleared_as(rows, g, name)
                     ));
                 }
             }
@@ -396,12 +437,12 @@ mod tests {
             misses(&rows, &families),
             [
                 "cereal: LAVA and lava-low both succeed on every bowl (a tie, not ahead).",
-                "cereal: LAVA spills 0.0100 % of the food, more than lava-low's 0.0040 %.",
-                "cereal: LAVA takes 310 s to clear a bowl, longer than lava-low's 220 s.",
+                "cereal: LAVA spills 0.0100 % of the food, more than lava-low's 0.0040 % (2 of its 2 bowls spilled, most cereal-2cm bowl 0: 0.01 %).",
+                "cereal: LAVA takes 310 s to clear a bowl, longer than lava-low's 220 s (lava-low cleared 2: 2 succeeded, 0 partial, 0 of them with chunks broken).",
                 "cereal: LAVA spills 0.0100 % of the food, as fts does (a tie, not ahead).",
                 // fts's mean over all its bowls (1250 s) is longer than LAVA's; its one
                 // cleared bowl (100 s) is not.
-                "cereal: LAVA takes 310 s to clear a bowl, longer than fts's 100 s."
+                "cereal: LAVA takes 310 s to clear a bowl, longer than fts's 100 s (fts cleared 1: 0 succeeded, 1 partial, 0 of them with chunks broken)."
             ]
         );
     }
