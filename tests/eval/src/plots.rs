@@ -67,24 +67,23 @@ fn draw_metric<DB: DrawingBackend>(
         })
         .fold(0.0f64, f64::max)
         .max(if m.axis == "success" { 1.0 } else { 1e-3 })
-        * 1.1;
+        * 1.4;
     let n = families.len().max(1);
     let mut chart = ChartBuilder::on(area)
         .caption(m.title, ("sans-serif", 20))
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)
-        .build_cartesian_2d(0.0..n as f64, 0.0..top)
+        // Family i is centred on x = i, so the axis' whole-number ticks name every family
+        // (on 0..n plotters ticked every other one and left water, jelly and fruit unnamed).
+        .build_cartesian_2d(-0.5..n as f64 - 0.5, 0.0..top)
         .map_err(|e| e.to_string())?;
     let fams = families.to_vec();
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_labels(n)
-        .x_label_formatter(&move |x| {
-            let i = x.floor() as usize;
-            fams.get(i).cloned().unwrap_or_default()
-        })
+        .x_labels(n + 1)
+        .x_label_formatter(&move |x| family_at(&fams, *x))
         .y_desc(m.axis)
         .draw()
         .map_err(|e| e.to_string())?;
@@ -97,7 +96,7 @@ fn draw_metric<DB: DrawingBackend>(
                 summary
                     .iter()
                     .find(|s| &s.group == f && s.policy == policy.name())
-                    .map(|s| (fi as f64 + 0.15 + 0.25 * pi as f64, (m.get)(s)))
+                    .map(|s| (fi as f64 - 0.35 + 0.25 * pi as f64, (m.get)(s)))
             })
             .collect();
         chart
@@ -122,10 +121,20 @@ fn draw_metric<DB: DrawingBackend>(
     }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
         .map_err(|e| e.to_string())
+}
+
+/// The family name of the tick at `x`: family `i` is centred on `x = i`; other ticks unnamed.
+fn family_at(families: &[String], x: f64) -> String {
+    let i = x.round();
+    if (x - i).abs() > 1e-6 || i < 0.0 {
+        return String::new();
+    }
+    families.get(i as usize).cloned().unwrap_or_default()
 }
 
 /// Draws the charts of `rows` into `dir`; the files written.
@@ -159,4 +168,32 @@ pub fn draw_all(dir: &Path, rows: &[BowlRow]) -> Result<Vec<PathBuf>, String> {
     }
     files.push(path);
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_family_is_named_at_its_own_tick() {
+        let fams: Vec<String> = [
+            "cereal",
+            "water",
+            "yogurt",
+            "jelly",
+            "tofu",
+            "fruit",
+            "soup_tofu",
+        ]
+        .iter()
+        .map(|f| (*f).to_owned())
+        .collect();
+        let named: Vec<String> = (0..fams.len())
+            .map(|i| family_at(&fams, i as f64))
+            .collect();
+        assert_eq!(named, fams);
+        assert_eq!(family_at(&fams, 0.5), "");
+        assert_eq!(family_at(&fams, -1.0), "");
+        assert_eq!(family_at(&fams, 7.0), "");
+    }
 }
