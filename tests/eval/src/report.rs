@@ -59,12 +59,21 @@ fn pct_spill(v: f64) -> String {
     format!("{:.4} %", v * 100.0)
 }
 
+/// `policy`'s bowls of food family `family`.
+fn bowls_of<'a>(
+    rows: &'a [BowlRow],
+    family: &'a str,
+    policy: &'a str,
+) -> impl Iterator<Item = &'a BowlRow> {
+    rows.iter()
+        .filter(move |r| r.family == family && r.policy == policy)
+}
+
 /// The mean time to clear of `policy`'s cleared bowls (success or partial) of food family
 /// `family`, s; `None` when it cleared none.
 fn cleared_time(rows: &[BowlRow], family: &str, policy: &str) -> Option<f64> {
-    let t: Vec<f64> = rows
-        .iter()
-        .filter(|r| r.family == family && r.policy == policy && r.cleared)
+    let t: Vec<f64> = bowls_of(rows, family, policy)
+        .filter(|r| r.cleared)
         .map(|r| r.time_s)
         .collect();
     (!t.is_empty()).then(|| t.iter().sum::<f64>() / t.len() as f64)
@@ -72,10 +81,7 @@ fn cleared_time(rows: &[BowlRow], family: &str, policy: &str) -> Option<f64> {
 
 /// Which of `policy`'s bowls of `family` spilled: how many, and the one that spilled most.
 fn spilled_in(rows: &[BowlRow], family: &str, policy: &str) -> String {
-    let mine: Vec<&BowlRow> = rows
-        .iter()
-        .filter(|r| r.family == family && r.policy == policy)
-        .collect();
+    let mine: Vec<&BowlRow> = bowls_of(rows, family, policy).collect();
     let spilled = mine.iter().filter(|r| r.spill_fraction > 0.0).count();
     let most = mine
         .iter()
@@ -92,12 +98,11 @@ fn spilled_in(rows: &[BowlRow], family: &str, policy: &str) -> String {
     }
 }
 
-/// How `policy` cleared its cleared bowls of `family`: successes, and partials with what
-/// made them partial (chunks broken, food spilled).
+/// How `policy` cleared its cleared bowls of `family`: successes, partials, and how many of
+/// the partials broke a chunk (the others spilled).
 fn cleared_as(rows: &[BowlRow], family: &str, policy: &str) -> String {
-    let cleared: Vec<&BowlRow> = rows
-        .iter()
-        .filter(|r| r.family == family && r.policy == policy && r.cleared)
+    let cleared: Vec<&BowlRow> = bowls_of(rows, family, policy)
+        .filter(|r| r.cleared)
         .collect();
     let partial: Vec<&&BowlRow> = cleared.iter().filter(|r| r.outcome != "success").collect();
     let broke = partial.iter().filter(|r| r.broken > 0).count();
