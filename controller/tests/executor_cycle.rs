@@ -446,3 +446,60 @@ fn a_target_outside_the_workspace_box_is_refused() {
     assert_eq!(rig.filter.violation(), Some(Violation::Workspace));
     assert_eq!(rig.sim_violations, 0);
 }
+
+/// Largest joint acceleration along `m`, by second differences at 2 ms.
+fn peak_acceleration(m: &lava_bc::via_move::ViaMove) -> f64 {
+    let dt = 0.002;
+    let steps = (m.duration() / dt) as usize;
+    (1..steps)
+        .map(|i| {
+            let t = i as f64 * dt;
+            let (a, b, c) = (m.at(t - dt), m.at(t), m.at(t + dt));
+            (0..6)
+                .map(|j| ((a[j] - 2.0 * b[j] + c[j]) / (dt * dt)).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_lift_and_the_carry_keep_the_carry_acceleration_not_the_move_acceleration() {
+    use lava_controller::executor::carry::Bite;
+    let plan = |move_acc: f64, carry_acc: f64| {
+        let mut cfg = ControllerConfig::default();
+        cfg.executor.move_acceleration = move_acc;
+        cfg.executor.carry_acceleration = carry_acc;
+        let rig = Rig::with_config(cfg);
+        let from = rig.cfg.executor.observation_q;
+        rig.worker
+            .plan_lift_and_carry(&from, Bite::Settled)
+            .expect("a lift and a carry from the observation pose")
+    };
+    let (lift, carry) = plan(0.7, 0.7);
+    let (lift_m, carry_m) = plan(2.0, 0.7);
+    assert_eq!(
+        lift_m.duration(),
+        lift.duration(),
+        "move_acceleration changed the lift"
+    );
+    assert_eq!(
+        carry_m.duration(),
+        carry.duration(),
+        "move_acceleration changed the carry"
+    );
+    let (lift_c, carry_c) = plan(0.7, 0.35);
+    assert!(
+        lift_c.duration() > lift.duration(),
+        "{} s",
+        lift_c.duration()
+    );
+    assert!(
+        carry_c.duration() > carry.duration(),
+        "{} s",
+        carry_c.duration()
+    );
+    for (leg, m) in [("lift", &lift_c), ("carry", &carry_c)] {
+        let peak = peak_acceleration(m);
+        assert!(peak <= 0.35 * 1.05, "{leg}: {peak} rad/s^2");
+    }
+}

@@ -179,7 +179,7 @@ impl CarryPlanner {
             lift_height: params.lift_height,
             transfer: params.transfer,
             max_velocity: [params.move_velocity; 6],
-            max_acceleration: [params.move_acceleration; 6],
+            max_acceleration: [params.carry_acceleration; 6],
             settled_tilt: params.carry_tilt,
             loose_tilt: params.loose_carry_tilt,
         }

@@ -19,10 +19,12 @@ pub struct ExecutorRaw {
     pub transfer_hold_s: f64,
     /// Peak joint speed of the point-to-point moves, rad/s.
     pub move_velocity: f64,
-    /// Peak joint acceleration of the point-to-point moves, rad/s^2 (gentle: the lift and the
-    /// move to the bite-transfer pose carry the food, and a heaped spoon sheds grains when
-    /// shaken).
+    /// Peak joint acceleration of the point-to-point moves with an empty spoon (to the
+    /// observation pose, back from the bite transfer), rad/s^2.
     pub move_acceleration: f64,
+    /// Peak joint acceleration of the lift and the carry to the bite transfer, rad/s^2 (gentle:
+    /// they carry the food, and a heaped spoon sheds grains when shaken).
+    pub carry_acceleration: f64,
     /// From the lift to the bite transfer the dish is carried level and tipped back by this
     /// angle (its tip raised toward the handle side's full rim), rad: food settles against the
     /// back rim instead of rolling out over the bare tip.
@@ -50,6 +52,7 @@ impl Default for ExecutorRaw {
             transfer_hold_s: 0.5,
             move_velocity: 0.8,
             move_acceleration: 0.7,
+            carry_acceleration: 0.7,
             carry_tilt: 0.15,
             loose_carry_tilt: 0.30,
             fragile_slow_down: 2.0,
@@ -75,8 +78,10 @@ pub struct ExecutorParams {
     pub transfer_hold: Duration,
     /// Point-to-point peak speed, rad/s.
     pub move_velocity: f64,
-    /// Point-to-point peak acceleration, rad/s^2.
+    /// Point-to-point peak acceleration (empty spoon), rad/s^2.
     pub move_acceleration: f64,
+    /// Peak acceleration of the lift and the carry (the spoon full), rad/s^2.
+    pub carry_acceleration: f64,
     /// The dish's tip-up tilt from the lift to the bite transfer, rad.
     pub carry_tilt: f64,
     /// The tilt of a loose bite's carry, rad.
@@ -108,6 +113,12 @@ impl ExecutorRaw {
             move_acceleration: in_range(
                 "executor.move_acceleration",
                 self.move_acceleration,
+                0.01,
+                20.0,
+            )?,
+            carry_acceleration: in_range(
+                "executor.carry_acceleration",
+                self.carry_acceleration,
                 0.01,
                 20.0,
             )?,
