@@ -16,7 +16,7 @@
 //!
 //! Invariants: the lift starts exactly at the trajectory's end and the carry exactly where the
 //! lift ends; every via point is an inverse-kinematics solution within the joint limits, no
-//! joint moving more than [`MAX_VIA_STEP`] between two; both moves keep the move limits.
+//! joint moving more than [`MAX_VIA_STEP`] between two; both moves keep `move_velocity` and `carry_acceleration`.
 
 use lava_bc::spoon::spoon_orientation;
 use lava_bc::via_move::{ViaMove, ViaMoveBuildError, MAX_VIA_POINTS};
@@ -172,7 +172,7 @@ pub struct CarryPlanner {
 
 impl CarryPlanner {
     /// A planner for `arm` (its tool the spoon tip) with the executor's lift, carry tilt,
-    /// transfer pose and move limits.
+    /// transfer pose, move speed and carry acceleration.
     pub fn new(arm: Ur5e, params: &ExecutorParams) -> Self {
         CarryPlanner {
             arm,

@@ -359,10 +359,16 @@ impl Executor {
         Next::Again
     }
 
-    /// A point move from `from` to `to` within the configured move limits.
+    /// A point move from `from` to `to` within the configured move speed and the empty spoon's
+    /// `move_acceleration`.
     fn point_move(&self, from: [f64; 6], to: [f64; 6]) -> MinJerkMove {
+        self.point_move_at(from, to, self.params.move_acceleration)
+    }
+
+    /// A point move from `from` to `to` within the move speed and `acceleration`.
+    fn point_move_at(&self, from: [f64; 6], to: [f64; 6], acceleration: f64) -> MinJerkMove {
         let v = [self.params.move_velocity; 6];
-        let a = [self.params.move_acceleration; 6];
+        let a = [acceleration; 6];
         MinJerkMove::new(from, to, &v, &a, MIN_MOVE_DURATION)
     }
 
@@ -372,12 +378,19 @@ impl Executor {
     }
 
     /// Starts the planner's `motion`; one that does not start at the target (never, from the
-    /// worker) is replaced by a straight move to its end, so the target stays continuous.
+    /// worker) is replaced by a straight move to its end, so the target stays continuous (at
+    /// `carry_acceleration` for the lift and the carry: the spoon holds the bite).
     fn start_via(&mut self, sequence: u64, stage: ControllerState, motion: ViaMove, t: f64) {
         let motion = if motion.start() == self.target {
             motion
         } else {
-            ViaMove::straight(&self.point_move(self.target, motion.end()))
+            let a = match stage {
+                ControllerState::Lift | ControllerState::MoveToTransfer => {
+                    self.params.carry_acceleration
+                }
+                _ => self.params.move_acceleration,
+            };
+            ViaMove::straight(&self.point_move_at(self.target, motion.end(), a))
         };
         self.mode = Mode::Move {
             sequence,

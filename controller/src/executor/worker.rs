@@ -31,7 +31,7 @@ pub struct PlanWorker {
 
 impl PlanWorker {
     /// A worker for `planner`, lifting the spoon `params.lift_height` m after each primitive
-    /// and carrying it to `params.transfer` within the move limits.
+    /// and carrying it to `params.transfer` within the move speed and the carry acceleration.
     pub fn new(planner: Planner, params: &ExecutorParams) -> Self {
         let arm = Ur5e {
             tool: planner.config().tool.to_isometry(),
