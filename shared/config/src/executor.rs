@@ -51,7 +51,7 @@ impl Default for ExecutorRaw {
             lift_height: 0.08,
             transfer_hold_s: 0.5,
             move_velocity: 0.8,
-            move_acceleration: 1.4,
+            move_acceleration: 0.7,
             carry_acceleration: 0.35,
             carry_tilt: 0.15,
             loose_carry_tilt: 0.30,
