@@ -187,6 +187,8 @@ pub struct LoopRig {
     planner: Option<std::thread::JoinHandle<()>>,
     seq: u64,
     periods: u64,
+    /// While the operator's pause stands: the periods the executor has held it.
+    pause_held: Option<u64>,
 }
 
 impl LoopRig {
@@ -237,6 +239,7 @@ impl LoopRig {
             planner: Some(planner),
             seq: 0,
             periods: 0,
+            pause_held: None,
         }
     }
 
@@ -266,14 +269,29 @@ impl LoopRig {
             };
             self.publisher.send_copy(cmd).unwrap();
         }
-        // The operator pauses and resumes now and then (a pause lasts 200 periods).
-        if self.periods % 1000 == 500 || self.periods % 1000 == 700 {
-            use lava_msg::operator::{OperatorAction, OperatorCommand};
-            let action = if self.periods % 1000 == 500 {
-                OperatorAction::Pause
-            } else {
-                OperatorAction::Resume
-            };
+        // The operator pauses now and then and resumes once the executor has held the pause
+        // (Paused, at the observation pose) for 200 periods: a pause that ended before the
+        // primitive under way did was never taken, so whether a test saw one depended on
+        // the cycle's timing.
+        use lava_msg::operator::{OperatorAction, OperatorCommand};
+        let action = match self.pause_held {
+            None if self.periods % 1000 == 500 => {
+                self.pause_held = Some(0);
+                Some(OperatorAction::Pause)
+            }
+            Some(held) if held >= 200 => {
+                self.pause_held = None;
+                Some(OperatorAction::Resume)
+            }
+            Some(held) => {
+                if state == ControllerState::Paused {
+                    self.pause_held = Some(held + 1);
+                }
+                None
+            }
+            None => None,
+        };
+        if let Some(action) = action {
             let op = OperatorCommand {
                 header: Header {
                     sequence: self.periods,
