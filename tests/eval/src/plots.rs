@@ -23,7 +23,8 @@ struct Metric {
     file: &'static str,
     title: &'static str,
     axis: &'static str,
-    get: fn(&Summary) -> Stat,
+    /// `None`: no bar (a policy that cleared none of a family's bowls has no time to clear).
+    get: fn(&Summary) -> Option<Stat>,
 }
 
 const METRICS: [Metric; 4] = [
@@ -31,7 +32,7 @@ const METRICS: [Metric; 4] = [
         file: "success.png",
         title: "Success rate (higher is better)",
         axis: "success",
-        get: |s| s.success,
+        get: |s| Some(s.success),
     },
     Metric {
         file: "time.png",
@@ -43,13 +44,13 @@ const METRICS: [Metric; 4] = [
         file: "spillage.png",
         title: "Spillage (lower is better)",
         axis: "fraction of the food",
-        get: |s| s.spillage,
+        get: |s| Some(s.spillage),
     },
     Metric {
         file: "breakage.png",
         title: "Breakage (lower is better)",
         axis: "broken chunks / chunks",
-        get: |s| s.breakage,
+        get: |s| Some(s.breakage),
     },
 ];
 
@@ -61,10 +62,7 @@ fn draw_metric<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let top = summary
         .iter()
-        .map(|s| {
-            let v = (m.get)(s);
-            v.mean + v.sd
-        })
+        .filter_map(|s| (m.get)(s).map(|v| v.mean + v.sd))
         .fold(0.0f64, f64::max)
         .max(if m.axis == "success" { 1.0 } else { 1e-3 })
         * 1.4;
@@ -96,7 +94,8 @@ fn draw_metric<DB: DrawingBackend>(
                 summary
                     .iter()
                     .find(|s| &s.group == f && s.policy == policy.name())
-                    .map(|s| (fi as f64 - 0.35 + 0.25 * pi as f64, (m.get)(s)))
+                    .and_then(|s| (m.get)(s))
+                    .map(|v| (fi as f64 - 0.35 + 0.25 * pi as f64, v))
             })
             .collect();
         chart

@@ -47,10 +47,30 @@ fn table(out: &mut String, rows: &[Summary], group: &str) {
     for s in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.2} | {:.2} | {:.0} | {:.1} | {:.1} | {:.2} | {:.3} | {:.2} | {:.1} |",
-            s.group, s.policy, s.bowls, s.success, s.partial.mean, s.time_s, s.attempts.mean,
-            s.bites.mean, s.bite_g.mean, s.spillage, s.breakage, s.interventions.mean
+            "| {} | {} | {} | {:.2} | {:.2} | {} | {:.1} | {:.1} | {:.2} | {:.3} | {:.2} | {:.1} |",
+            s.group,
+            s.policy,
+            s.bowls,
+            s.success,
+            s.partial.mean,
+            time_to_clear(s),
+            s.attempts.mean,
+            s.bites.mean,
+            s.bite_g.mean,
+            s.spillage,
+            s.breakage,
+            s.interventions.mean
         );
+    }
+}
+
+/// The time-to-clear cell: mean ± sd over the cleared bowls, how many those were when not all,
+/// and a dash when none was cleared.
+fn time_to_clear(s: &Summary) -> String {
+    match s.time_s {
+        None => "— (none cleared)".to_owned(),
+        Some(t) if s.cleared == s.bowls => format!("{t:.0}"),
+        Some(t) => format!("{t:.0} ({} cleared)", s.cleared),
     }
 }
 
@@ -67,16 +87,6 @@ fn bowls_of<'a>(
 ) -> impl Iterator<Item = &'a BowlRow> {
     rows.iter()
         .filter(move |r| r.family == family && r.policy == policy)
-}
-
-/// The mean time to clear of `policy`'s cleared bowls (success or partial) of food family
-/// `family`, s; `None` when it cleared none.
-fn cleared_time(rows: &[BowlRow], family: &str, policy: &str) -> Option<f64> {
-    let t: Vec<f64> = bowls_of(rows, family, policy)
-        .filter(|r| r.cleared)
-        .map(|r| r.time_s)
-        .collect();
-    (!t.is_empty()).then(|| t.iter().sum::<f64>() / t.len() as f64)
 }
 
 /// Which of `policy`'s bowls of `family` spilled: how many, and the one that spilled most.
@@ -185,8 +195,8 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
                     l.breakage.mean, o.breakage.mean
                 ));
             }
-            let (mine, theirs) = (cleared_time(rows, g, "lava"), cleared_time(rows, g, name));
-            if let (Some(mine), Some(theirs)) = (mine, theirs) {
+            if let (Some(mine), Some(theirs)) = (l.time_s, o.time_s) {
+                let (mine, theirs) = (mine.mean, theirs.mean);
                 if mine > theirs {
                     out.push(format!(
                         "{g}: LAVA takes {mine:.0} s to clear a bowl, longer than {name}'s {theirs:.0} s ({name} {}).",
@@ -304,6 +314,10 @@ pub fn write_report(
         pct(info.success.spill_tolerance),
         info.success.max_broken,
         pct(info.success.partial_spill_max)
+    );
+    let _ = writeln!(
+        out,
+        "Time to clear is the mean ± sd over the bowls a policy cleared (a bowl not cleared ran to the budget and has no time to clear); the other columns are over all bowls.\n"
     );
     let overall = summarise(rows, |_| "all".to_owned());
     let _ = writeln!(out, "## Overall\n");
@@ -450,6 +464,25 @@ mod tests {
                 "cereal: LAVA takes 310 s to clear a bowl, longer than fts's 100 s (fts cleared 1: 0 succeeded, 1 partial, 0 of them with chunks broken)."
             ]
         );
+    }
+
+    #[test]
+    fn time_to_clear_is_over_the_cleared_bowls_and_a_dash_when_none() {
+        let rows = [
+            row("lava", "success", 300.0, 0.0),
+            row("lava", "success", 320.0, 0.0),
+            row("lava-low", "partial", 200.0, 0.02),
+            row("lava-low", "failure", 2400.0, 0.0),
+            row("fts", "failure", 2400.0, 0.0),
+        ];
+        let cells: Vec<(String, String)> = summarise(&rows, |r| r.family.clone())
+            .iter()
+            .map(|s| (s.policy.clone(), time_to_clear(s)))
+            .collect();
+        let cell = |p: &str| cells.iter().find(|(q, _)| q == p).map(|(_, c)| c.as_str());
+        assert_eq!(cell("lava"), Some("310 ± 14"));
+        assert_eq!(cell("lava-low"), Some("200 ± 0 (1 cleared)"));
+        assert_eq!(cell("fts"), Some("— (none cleared)"));
     }
 
     #[test]

@@ -218,8 +218,11 @@ pub struct Summary {
     pub success: Stat,
     /// Partial-success rate.
     pub partial: Stat,
-    /// Time to clear, s (the whole run for bowls not cleared).
-    pub time_s: Stat,
+    /// Bowls cleared (success, partial, or cleared by spilling).
+    pub cleared: usize,
+    /// Time to clear, s, over the cleared bowls only (a bowl not cleared ran to the budget and
+    /// has no time to clear); `None` when none was cleared.
+    pub time_s: Option<Stat>,
     /// Attempts.
     pub attempts: Stat,
     /// Bites.
@@ -256,13 +259,19 @@ pub fn summarise(rows: &[BowlRow], key: impl Fn(&BowlRow) -> String) -> Vec<Summ
                 continue;
             }
             let s = |f: &dyn Fn(&BowlRow) -> f64| Stat::of(mine.iter().map(|r| f(r)));
+            let cleared: Vec<f64> = mine
+                .iter()
+                .filter(|r| r.cleared)
+                .map(|r| r.time_s)
+                .collect();
             out.push(Summary {
                 group: g.clone(),
                 policy: p.name().to_owned(),
                 bowls: mine.len(),
                 success: s(&|r| f64::from(u8::from(r.outcome == "success"))),
                 partial: s(&|r| f64::from(u8::from(r.outcome == "partial"))),
-                time_s: s(&|r| r.time_s),
+                cleared: cleared.len(),
+                time_s: (!cleared.is_empty()).then(|| Stat::of(cleared.into_iter())),
                 attempts: s(&|r| f64::from(r.attempts)),
                 bites: s(&|r| f64::from(r.bites)),
                 bite_g: s(&|r| r.mean_bite_g),
@@ -281,7 +290,8 @@ pub fn summarise(rows: &[BowlRow], key: impl Fn(&BowlRow) -> String) -> Vec<Summ
     out
 }
 
-/// Writes `summary.csv` (per set-up and policy).
+/// Writes `summary.csv` (per set-up and policy; `time_s` and `time_sd` over the cleared bowls,
+/// empty where none was cleared).
 pub fn write_summary(dir: &Path, rows: &[BowlRow]) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_path(dir.join("summary.csv"))?;
     w.write_record([
@@ -291,6 +301,7 @@ pub fn write_summary(dir: &Path, rows: &[BowlRow]) -> anyhow::Result<()> {
         "success",
         "success_sd",
         "partial",
+        "cleared",
         "time_s",
         "time_sd",
         "attempts",
@@ -310,8 +321,9 @@ pub fn write_summary(dir: &Path, rows: &[BowlRow]) -> anyhow::Result<()> {
             format!("{:.3}", s.success.mean),
             format!("{:.3}", s.success.sd),
             format!("{:.3}", s.partial.mean),
-            format!("{:.1}", s.time_s.mean),
-            format!("{:.1}", s.time_s.sd),
+            s.cleared.to_string(),
+            s.time_s.map_or(String::new(), |t| format!("{:.1}", t.mean)),
+            s.time_s.map_or(String::new(), |t| format!("{:.1}", t.sd)),
             format!("{:.1}", s.attempts.mean),
             format!("{:.1}", s.bites.mean),
             format!("{:.2}", s.bite_g.mean),
