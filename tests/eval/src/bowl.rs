@@ -8,6 +8,7 @@
 //! clear (an observer stops the meal), when the policy says it is done and the controller took
 //! that, when the budget (time, attempts) runs out, or when the controller faults.
 
+use crate::phases::{Phase, PhaseTimes};
 use crate::rig::{Rig, RigError};
 use crate::setup::Setup;
 use lava_bc::TrajectoryLibrary;
@@ -79,8 +80,11 @@ pub struct BowlRow {
     pub policy_done: bool,
     /// Why the run ended.
     pub ended: String,
-    /// Wall time of the run, s (the only field that is not deterministic).
+    /// Wall time of the run, s (not deterministic, like `phases`).
     pub wall_s: f64,
+    /// Where the run's simulated and wall time went (`timing.csv` only).
+    #[serde(skip)]
+    pub phases: PhaseTimes,
 }
 
 /// What a harness worker holds for its bowls.
@@ -142,7 +146,11 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
     let mut policy_done = false;
     let mut cleared_at: Option<f64> = None;
     let mut ended = "budget: time";
+    let mut phases = PhaseTimes::default();
     for tick in 0..max_ticks {
+        let phase = Phase::of_state(rig.state());
+        let tick_started = Instant::now();
+        let mut vision_wall = 0.0;
         let now = rig.now_ns();
         let st = *rig.status();
         let waiting = matches!(
@@ -157,6 +165,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
             && now >= st.state_since_ns + settle_ns
             && now >= retry_at
         {
+            let vision_started = Instant::now();
             if let Some(p) = pipeline.as_mut() {
                 let flange = lava_kinematics::forward(&rig.arm.q());
                 let frame = Frame::capture(&rig.world, &camera, &flange, &look);
@@ -218,6 +227,7 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
                     }
                 }
             }
+            vision_wall = vision_started.elapsed().as_secs_f64();
         }
         let mut command = None;
         if let Some((at, cmd, out)) = delivery {
@@ -235,6 +245,13 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
             })
         });
         rig.step(command.as_ref().or(heartbeat.as_ref()));
+        let tick_wall = tick_started.elapsed().as_secs_f64();
+        phases.add(
+            phase,
+            ctx.controller.servo.period_s,
+            tick_wall - vision_wall,
+        );
+        phases.add(Phase::Vision, 0.0, vision_wall);
         let st = *rig.status();
         if let Some(out) = outstanding {
             if st.last_finished >= out.sequence {
@@ -336,5 +353,5 @@ pub fn run_bowl(task: &BowlTask, ctx: &mut Context) -> Result<BowlRow, RigError>
             wall_s: started.elapsed().as_secs_f64(),
         },
     );
-    Ok(row)
+    Ok(BowlRow { phases, ..row })
 }

@@ -9,6 +9,7 @@
 //! - [`rig`]: the controller's tick driving the arm and the world on the virtual clock;
 //! - [`bowl`]: one bowl, vision in the loop;
 //! - [`outcome`]: a bowl's row, success as the paper defines it;
+//! - [`phases`]: where a bowl's wall time went, per phase of the meal (`timing.csv`);
 //! - [`truth`]: the policy's decision on the simulator's truth, and agreement with it;
 //! - [`decisions`]: vision's decisions against the truth's, frame by frame;
 //! - [`grid`]: the tasks of a sweep, seeds and shards;
@@ -20,6 +21,7 @@ pub mod bowl;
 pub mod decisions;
 pub mod grid;
 pub mod outcome;
+pub mod phases;
 pub mod plots;
 pub mod report;
 pub mod results;

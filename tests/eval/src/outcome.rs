@@ -73,5 +73,6 @@ pub fn row(
         policy_done: f.policy_done,
         ended: f.ended.to_owned(),
         wall_s: f.wall_s,
+        phases: crate::phases::PhaseTimes::default(),
     }
 }

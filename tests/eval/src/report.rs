@@ -381,6 +381,7 @@ mod tests {
             policy_done: false,
             ended: "the bowl is empty".into(),
             wall_s: 1.0,
+            phases: Default::default(),
         }
     }
 

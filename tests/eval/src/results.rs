@@ -8,6 +8,7 @@
 //! file with wall-clock figures.
 
 use crate::bowl::BowlRow;
+use crate::phases::PhaseTimes;
 use crate::setup::GRID;
 use anyhow::Context;
 use lava_vision::policy::PolicyKind;
@@ -93,15 +94,22 @@ pub fn write_rows(dir: &Path, rows: &[BowlRow]) -> anyhow::Result<()> {
     }
     w.flush()?;
     let mut t = csv::Writer::from_path(dir.join("timing.csv"))?;
-    t.write_record(["policy", "setup", "bowl", "sim_s", "wall_s"])?;
+    let mut header: Vec<String> = ["policy", "setup", "bowl", "sim_s", "wall_s"]
+        .iter()
+        .map(|c| (*c).to_owned())
+        .collect();
+    header.extend(PhaseTimes::columns());
+    t.write_record(&header)?;
     for r in &sorted {
-        t.write_record([
+        let mut record = vec![
             r.policy.clone(),
             r.setup.clone(),
             r.bowl.to_string(),
             format!("{:.3}", r.time_s),
             format!("{:.3}", r.wall_s),
-        ])?;
+        ];
+        record.extend(r.phases.values());
+        t.write_record(&record)?;
     }
     t.flush()?;
     Ok(())
@@ -152,16 +160,31 @@ pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<BowlRow>> {
             policy_done: get("policy_done")? == "true",
             ended: get("ended")?,
             wall_s: 0.0,
+            phases: PhaseTimes::default(),
         });
     }
     if let Ok(mut t) = csv::Reader::from_path(dir.join("timing.csv")) {
+        let header = t.headers().cloned().unwrap_or_default();
+        let col = |rec: &csv::StringRecord, name: &str| {
+            header
+                .iter()
+                .position(|h| h == name)
+                .and_then(|i| rec.get(i))
+                .map(str::to_owned)
+        };
         for rec in t.records().flatten() {
-            let (p, s, b, w) = (&rec[0], &rec[1], &rec[2], &rec[4]);
+            let (Some(p), Some(s), Some(b)) =
+                (col(&rec, "policy"), col(&rec, "setup"), col(&rec, "bowl"))
+            else {
+                continue;
+            };
             if let Some(row) = rows
                 .iter_mut()
                 .find(|r| r.policy == p && r.setup == s && r.bowl.to_string() == b)
             {
-                row.wall_s = w.parse().unwrap_or(0.0);
+                let num = |k: &str| col(&rec, k).and_then(|v| v.parse().ok());
+                row.wall_s = num("wall_s").unwrap_or(0.0);
+                row.phases = PhaseTimes::read(num);
             }
         }
     }
@@ -218,7 +241,7 @@ pub struct Summary {
     pub success: Stat,
     /// Partial-success rate.
     pub partial: Stat,
-    /// Bowls cleared (success, partial, or cleared by spilling).
+    /// Bowls cleared (success or partial).
     pub cleared: usize,
     /// Time to clear, s, over the cleared bowls only (a bowl not cleared ran to the budget and
     /// has no time to clear); `None` when none was cleared.
