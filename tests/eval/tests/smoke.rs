@@ -70,7 +70,37 @@ fn two_runs_on_one_seed_give_identical_rows() {
         })
         .count();
     assert!(pngs >= 1, "no plots");
+    phases_add_up(&a.join("timing.csv"));
     let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Every bowl's phases in `timing.csv` account for its simulated time, period by period, and
+/// for no more wall time than the bowl took.
+fn phases_add_up(timing: &Path) {
+    let csv = std::fs::read_to_string(timing).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut bowls = 0;
+    for line in lines {
+        let row: Vec<&str> = line.split(',').collect();
+        let num = |name: &str| -> f64 {
+            let i = header.iter().position(|h| *h == name).unwrap();
+            row[i].parse().unwrap()
+        };
+        let sum = |suffix: &str| -> f64 {
+            header
+                .iter()
+                .enumerate()
+                .filter(|(_, h)| h.ends_with(suffix) && **h != suffix.trim_start_matches('_'))
+                .map(|(i, _)| row[i].parse::<f64>().unwrap())
+                .sum()
+        };
+        assert!((sum("_sim_s") - num("sim_s")).abs() < 0.01, "{line}");
+        assert!(sum("_wall_s") <= num("wall_s") + 0.01, "{line}");
+        assert!(num("stroke_sim_s") > 0.0, "no stroke timed: {line}");
+        bowls += 1;
+    }
+    assert_eq!(bowls, 4, "{csv}");
 }
 
 /// The bowl the three-process meal test clears (`lava-sim serve --setup tofu-3 --seed 5`,
