@@ -36,7 +36,7 @@ const METRICS: [Metric; 4] = [
     },
     Metric {
         file: "time.png",
-        title: "Time to clear (lower is better)",
+        title: "Time to clear, over the cleared bowls (lower is better)",
         axis: "s",
         get: |s| s.time_s,
     },
