@@ -4,9 +4,10 @@
 //! `decision_latency_s` later, the next one only after the controller finished that command.
 //!
 //! Owns [`BowlTask`], [`BowlRow`], [`Context`] and [`run_bowl`]. Invariants: deterministic per
-//! task (same task, same row, bit for bit, but `wall_s` and `phases`); a bowl ends when the world says it is
-//! clear (an observer stops the meal), when the policy says it is done and the controller took
-//! that, when the budget (time, attempts) runs out, or when the controller faults.
+//! task (same task, same row, bit for bit, but `wall_s` and `phases`); a bowl ends when the
+//! world says it is clear (an observer stops the meal), when the policy says it is done and the
+//! controller took that, when the budget (time, attempts) runs out, or when the controller
+//! faults.
 
 use crate::phases::{Phase, PhaseTimes};
 use crate::rig::{Rig, RigError};
