@@ -464,7 +464,7 @@ fn peak_acceleration(m: &lava_bc::via_move::ViaMove) -> f64 {
 
 #[test]
 fn the_lift_and_the_carry_keep_the_carry_acceleration_not_the_move_acceleration() {
-    use lava_controller::executor::carry::Bite;
+    use lava_controller::executor::carry::{Bite, CarryPace};
     let plan = |move_acc: f64, carry_acc: f64| {
         let mut cfg = ControllerConfig::default();
         cfg.executor.move_acceleration = move_acc;
@@ -472,7 +472,7 @@ fn the_lift_and_the_carry_keep_the_carry_acceleration_not_the_move_acceleration(
         let rig = Rig::with_config(cfg);
         let from = rig.cfg.executor.observation_q;
         rig.worker
-            .plan_lift_and_carry(&from, Bite::Settled)
+            .plan_lift_and_carry(&from, Bite::Settled, CarryPace::Normal)
             .expect("a lift and a carry from the observation pose")
     };
     let (lift, carry) = plan(0.7, 0.7);
@@ -501,5 +501,38 @@ fn the_lift_and_the_carry_keep_the_carry_acceleration_not_the_move_acceleration(
     for (leg, m) in [("lift", &lift_c), ("carry", &carry_c)] {
         let peak = peak_acceleration(m);
         assert!(peak <= 0.35 * 1.05, "{leg}: {peak} rad/s^2");
+    }
+}
+
+#[test]
+fn a_bite_flagged_for_a_gentle_carry_keeps_the_gentle_carry_acceleration() {
+    use lava_controller::executor::carry::{Bite, CarryPace};
+    let rig = Rig::with_config(ControllerConfig::default());
+    let exec = rig.cfg.executor;
+    assert!(exec.gentle_carry_acceleration < exec.carry_acceleration);
+    let from = exec.observation_q;
+    let plan = |pace| {
+        rig.worker
+            .plan_lift_and_carry(&from, Bite::Settled, pace)
+            .expect("a lift and a carry from the observation pose")
+    };
+    let (lift, carry) = plan(CarryPace::Normal);
+    let (lift_g, carry_g) = plan(CarryPace::Gentle);
+    assert!(
+        lift_g.duration() > lift.duration(),
+        "{} s",
+        lift_g.duration()
+    );
+    assert!(
+        carry_g.duration() > carry.duration(),
+        "{} s",
+        carry_g.duration()
+    );
+    for (leg, m) in [("lift", &lift_g), ("carry", &carry_g)] {
+        let peak = peak_acceleration(m);
+        assert!(
+            peak <= exec.gentle_carry_acceleration * 1.05,
+            "{leg}: {peak} rad/s^2"
+        );
     }
 }

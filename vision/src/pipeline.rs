@@ -13,10 +13,11 @@
 use crate::nets::{DepthEstimate, Detection, InferError, Networks, ScoopDecision};
 use crate::policy::{
     build_scene, build_scene_in, decide_deep, decide_fts, decide_wide, food_is_deep, jelly_sweep,
-    jelly_turn, marks_deep_bowl, shows_jelly, shows_sparse_layer, sweep_sparse_layer, vary_stuck,
-    Action, BowlEstimate, BowlGeometry, CameraView, Decision, DeepDig, Food, LavaLow,
-    LavaLowParams, Observation, ObservedClass, PolicyKind, PolicyParams, Scene, SceneError,
-    SceneParams, StuckChunks, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP, SPARSE_SCOOP,
+    jelly_turn, marks_deep_bowl, shows_jelly, shows_sparse_layer, slows_near_rim,
+    sweep_sparse_layer, vary_stuck, Action, BowlEstimate, BowlGeometry, CameraView, Decision,
+    DeepDig, Food, LavaLow, LavaLowParams, Observation, ObservedClass, PolicyKind, PolicyParams,
+    Scene, SceneError, SceneParams, StuckChunks, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP,
+    SPARSE_SCOOP,
 };
 use crate::preprocess::Image;
 use lava_config::WorkcellConfig;
@@ -119,10 +120,15 @@ pub struct Outcome {
     /// The bite will be loose pieces (LAVA in a bowl that showed jelly): the command is
     /// flagged `FLAG_LOOSE_BITE`, and the controller carries it tipped back further.
     pub loose_bite: bool,
-    /// The decision targets a chunk TargetNet named tofu ([`FRAGILE_CLASSES`], LAVA's only): the
-    /// command is flagged `FLAG_FRAGILE`, and the controller runs the primitive slower (a dish
-    /// pressing tofu fast breaks it).
+    /// The decision targets a chunk TargetNet named tofu ([`FRAGILE_CLASSES`], LAVA's only), or
+    /// is a direct scoop in a bowl filled near its rim ([`slows_near_rim`]): the command is
+    /// flagged `FLAG_FRAGILE`, and the controller runs the primitive slower (a dish pressing tofu
+    /// fast breaks it; a fast stroke's wave spills over the rim).
     pub fragile: bool,
+    /// The bite will be loose food a shaken dish sheds (LAVA's, in a bowl it takes for deep
+    /// food, or one that showed jelly): the command is flagged `FLAG_GENTLE_CARRY`, and the
+    /// controller lifts and carries it at its gentle acceleration.
+    pub gentle_carry: bool,
 }
 
 impl Outcome {
@@ -151,6 +157,9 @@ impl Outcome {
         }
         if self.fragile {
             cmd = cmd.fragile();
+        }
+        if self.gentle_carry {
+            cmd = cmd.gentle_carry();
         }
         cmd
     }
@@ -478,8 +487,13 @@ impl Pipeline {
                 || (self.jelly_bowl && decision.why == HIDDEN_SCOOP);
             (turned(self.turning(decision), self.refused_in_a_row), None)
         };
-        let fragile = self.kind == PolicyKind::Lava
-            && decision.target.is_some_and(|t| is_fragile(&t, &detections));
+        let lava = self.kind == PolicyKind::Lava;
+        let near_rim = depth
+            .as_ref()
+            .is_some_and(|d| slows_near_rim(&decision, d.h_m, &self.geometry, &self.policy));
+        let fragile =
+            lava && (near_rim || decision.target.is_some_and(|t| is_fragile(&t, &detections)));
+        let gentle_carry = lava && (depth.is_some() || self.jelly_bowl);
         Ok(Outcome {
             decision,
             bowl,
@@ -489,8 +503,9 @@ impl Pipeline {
             scene,
             times,
             pick,
-            loose_bite: self.kind == PolicyKind::Lava && self.jelly_bowl,
+            loose_bite: lava && self.jelly_bowl,
             fragile,
+            gentle_carry,
         })
     }
 

@@ -4,6 +4,8 @@
 //!   in the carry orientation ([`carry_orientation`]: level, the scoop's heading, the tip
 //!   raised by `carry_tilt` so the food rests on the back rim, not at the bare tip; a loose
 //!   bite's, [`Bite::Loose`], by `loose_carry_tilt`);
+//! - both within `move_velocity` and `carry_acceleration`, or `gentle_carry_acceleration` for a
+//!   bite flagged for a gentle carry ([`CarryPace::Gentle`]);
 //! - the carry to the bite-transfer pose, the dish level and tipped back the whole way while
 //!   the heading turns to the transfer pose's (with `heading = "taught"`; none with
 //!   `"scoop"`) and the pitch to its pitch plus the same tilt.
@@ -16,7 +18,8 @@
 //!
 //! Invariants: the lift starts exactly at the trajectory's end and the carry exactly where the
 //! lift ends; every via point is an inverse-kinematics solution within the joint limits, no
-//! joint moving more than [`MAX_VIA_STEP`] between two; both moves keep `move_velocity` and `carry_acceleration`.
+//! joint moving more than [`MAX_VIA_STEP`] between two; both moves keep `move_velocity` and the
+//! pace's acceleration.
 
 use lava_bc::spoon::spoon_orientation;
 use lava_bc::via_move::{ViaMove, ViaMoveBuildError, MAX_VIA_POINTS};
@@ -158,6 +161,16 @@ pub enum Bite {
     Loose,
 }
 
+/// How hard the lift and the carry may accelerate, as the command says
+/// (`lava_msg::command::FLAG_GENTLE_CARRY`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CarryPace {
+    /// Up to `carry_acceleration`.
+    Normal,
+    /// Up to `gentle_carry_acceleration`: loose food that a shaken dish sheds.
+    Gentle,
+}
+
 /// Plans the lift and the carry (see the module docs).
 #[derive(Debug, Clone)]
 pub struct CarryPlanner {
@@ -166,6 +179,7 @@ pub struct CarryPlanner {
     transfer: TransferPose,
     max_velocity: [f64; 6],
     max_acceleration: [f64; 6],
+    gentle_acceleration: [f64; 6],
     settled_tilt: f64,
     loose_tilt: f64,
 }
@@ -180,13 +194,14 @@ impl CarryPlanner {
             transfer: params.transfer,
             max_velocity: [params.move_velocity; 6],
             max_acceleration: [params.carry_acceleration; 6],
+            gentle_acceleration: [params.gentle_carry_acceleration; 6],
             settled_tilt: params.carry_tilt,
             loose_tilt: params.loose_carry_tilt,
         }
     }
 
     /// The lift from `end_q` and the carry from there to the bite-transfer pose (see
-    /// [`PlanReady`]) for a `bite` (its carry tilt), the fastest of these, each
+    /// [`PlanReady`]) for a `bite` (its carry tilt) at `pace`, the fastest of these, each
     /// solved forward from `end_q`:
     /// - lift (one joint move to the spoon `lift_height` above the end in the carry orientation
     ///   at the scoop's heading), then turn while carrying: every [`CarryPath`], both ways
@@ -199,10 +214,23 @@ impl CarryPlanner {
     /// keeps clear of them. Where none is found, or the fastest takes more than
     /// [`MAX_CARRY_SLOWDOWN`] times the plain joint moves (the lift, then one joint move to
     /// the transfer pose), the plain joint moves are used: they tip the dish on the way.
-    pub fn plan(&self, end_q: &[f64; 6], bite: Bite) -> Result<(ViaMove, ViaMove), CarryPlanError> {
+    pub fn plan(
+        &self,
+        end_q: &[f64; 6],
+        bite: Bite,
+        pace: CarryPace,
+    ) -> Result<(ViaMove, ViaMove), CarryPlanError> {
         let tilt = match bite {
             Bite::Settled => self.settled_tilt,
             Bite::Loose => self.loose_tilt,
+        };
+        let acceleration = match pace {
+            CarryPace::Normal => &self.max_acceleration,
+            CarryPace::Gentle => &self.gentle_acceleration,
+        };
+        let build = |leg: &'static str, points: &[[f64; 6]]| {
+            ViaMove::new(points, &self.max_velocity, acceleration, MIN_VIA_DURATION)
+                .map_err(|source| CarryPlanError::Build { leg, source })
         };
         let end = self.arm.tool_pose(end_q);
         let t = &self.transfer;
@@ -222,7 +250,7 @@ impl CarryPlanner {
                 source,
             }
         })?;
-        let lift = self.build("lift", &[*end_q, lift_q])?;
+        let lift = build("lift", &[*end_q, lift_q])?;
         let to = Vector3::new(t.tip[0], t.tip[1], t.tip[2]);
         let tilt_to = t.pitch + tilt;
         let transfer =
@@ -236,7 +264,7 @@ impl CarryPlanner {
                 count: 2,
                 source,
             })?;
-        let plain = (lift, self.build("carry", &[lift_q, transfer_q])?);
+        let plain = (lift, build("carry", &[lift_q, transfer_q])?);
         let short = wrap_angle(t.yaw - yaw);
         let carry_pose = |yaw: f64, turn: f64, profile: TurnProfile, path: CarryPath, s: f64| {
             Isometry3::from_parts(
@@ -262,7 +290,7 @@ impl CarryPlanner {
                     self.via_points("carry", &lift_q, CARRY_VIA_POINTS, |s| {
                         carry_pose(yaw, turn, profile, path, s)
                     })
-                    .and_then(|points| Ok((lift, self.build("carry", &points)?))),
+                    .and_then(|points| Ok((lift, build("carry", &points)?))),
                 );
             }
         }
@@ -275,7 +303,7 @@ impl CarryPlanner {
                     spoon_orientation(yaw_s, pitch + (tilt_to - pitch) * s),
                 )
             })
-            .and_then(|points| Ok((lift, self.build("carry", &points)?))),
+            .and_then(|points| Ok((lift, build("carry", &points)?))),
         );
         let plain_time = plain.0.duration() + plain.1.duration();
         Ok(match best {
@@ -291,16 +319,6 @@ impl CarryPlanner {
                 plain
             }
         })
-    }
-
-    fn build(&self, leg: &'static str, points: &[[f64; 6]]) -> Result<ViaMove, CarryPlanError> {
-        ViaMove::new(
-            points,
-            &self.max_velocity,
-            &self.max_acceleration,
-            MIN_VIA_DURATION,
-        )
-        .map_err(|source| CarryPlanError::Build { leg, source })
     }
 
     /// `count` joint points from `start` along the tool poses `pose(s)`, `s` in `[0, 1]`,

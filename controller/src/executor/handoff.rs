@@ -68,6 +68,9 @@ pub struct PlanRequest {
     /// It was flagged fragile (the primitive's demonstrated timing is stretched
     /// `executor.fragile_slow_down` times before the joint limits apply).
     pub fragile: bool,
+    /// It was flagged for a gentle carry (the lift and the carry keep
+    /// `executor.gentle_carry_acceleration`: `carry::CarryPace`).
+    pub gentle_carry: bool,
     /// Joints the trajectory starts from.
     pub start_q: [f64; 6],
     /// The buffer to plan into.
@@ -250,6 +253,7 @@ mod tests {
             bowl: None,
             loose_bite: false,
             fragile: false,
+            gentle_carry: false,
             start_q: [0.0; 6],
             slot,
         }

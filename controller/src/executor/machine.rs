@@ -256,6 +256,7 @@ impl Executor {
             bowl: cmd.bowl,
             loose_bite: cmd.loose_bite,
             fragile: cmd.fragile,
+            gentle_carry: cmd.gentle_carry,
             start_q: self.target,
             slot: self.next_slot,
         };

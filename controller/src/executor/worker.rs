@@ -6,7 +6,7 @@
 //! Invariant: a refused plan is logged here, off the real-time thread, and answered with
 //! `ready: None`; the worker never touches a buffer it was not handed.
 
-use super::carry::{Bite, CarryPlanError, CarryPlanner};
+use super::carry::{Bite, CarryPace, CarryPlanError, CarryPlanner};
 use super::handoff::{PlanHandoff, PlanReady, PlanRequest};
 use lava_bc::via_move::ViaMove;
 use lava_bc::{BowlPose, PlannedTrajectory, Planner, Primitive};
@@ -45,14 +45,15 @@ impl PlanWorker {
         }
     }
 
-    /// The lift and the carry of a `bite` after a trajectory that ends at `end_q`
+    /// The lift and the carry of a `bite` at `pace` after a trajectory that ends at `end_q`
     /// ([`CarryPlanner::plan`]).
     pub fn plan_lift_and_carry(
         &self,
         end_q: &[f64; 6],
         bite: Bite,
+        pace: CarryPace,
     ) -> Result<(ViaMove, ViaMove), CarryPlanError> {
-        self.carry.plan(end_q, bite)
+        self.carry.plan(end_q, bite, pace)
     }
 
     /// Two buffers of this planner's capacity, for a [`PlanHandoff`].
@@ -106,7 +107,12 @@ impl PlanWorker {
         } else {
             Bite::Settled
         };
-        let (lift, carry) = match self.plan_lift_and_carry(&end_q, bite) {
+        let pace = if req.gentle_carry {
+            CarryPace::Gentle
+        } else {
+            CarryPace::Normal
+        };
+        let (lift, carry) = match self.plan_lift_and_carry(&end_q, bite, pace) {
             Ok(moves) => moves,
             Err(e) => {
                 tracing::warn!(sequence = req.sequence, "no lift and carry: {e}");
@@ -118,6 +124,7 @@ impl PlanWorker {
             duration = summary.duration,
             bowl = ?[bowl.x, bowl.y, bowl.z, bowl.yaw],
             ?bite,
+            ?pace,
             slow_down,
             "planned {primitive:?}"
         );

@@ -25,6 +25,10 @@ pub struct ExecutorRaw {
     /// Peak joint acceleration of the lift and the carry to the bite transfer, rad/s^2 (gentle:
     /// they carry the food, and a heaped spoon sheds grains when shaken).
     pub carry_acceleration: f64,
+    /// The same for a bite flagged for a gentle carry (`FLAG_GENTLE_CARRY`: loose food that a
+    /// shaken dish sheds, as LAVA's mid level tells it: grains, liquid, paste, jelly cubes),
+    /// rad/s^2; at most `carry_acceleration`.
+    pub gentle_carry_acceleration: f64,
     /// From the lift to the bite transfer the dish is carried level and tipped back by this
     /// angle (its tip raised toward the handle side's full rim), rad: food settles against the
     /// back rim instead of rolling out over the bare tip.
@@ -33,7 +37,7 @@ pub struct ExecutorRaw {
     /// jelly cubes, that roll on the dish and off a heap of them), rad.
     pub loose_carry_tilt: f64,
     /// A primitive flagged fragile (`FLAG_FRAGILE`: its target is a chunk that breaks when the
-    /// dish presses it fast: tofu) has its demonstrated timing stretched this many times before
+    /// dish presses it fast, tofu, or it strokes through a bowl filled near its rim) has its demonstrated timing stretched this many times before
     /// the joint limits apply (they slow most strokes already: at 2.0 a wall-guided scoop
     /// from the observation pose takes 12 % longer).
     pub fragile_slow_down: f64,
@@ -53,6 +57,7 @@ impl Default for ExecutorRaw {
             move_velocity: 0.8,
             move_acceleration: 0.7,
             carry_acceleration: 0.35,
+            gentle_carry_acceleration: 0.2,
             carry_tilt: 0.15,
             loose_carry_tilt: 0.30,
             fragile_slow_down: 2.0,
@@ -82,6 +87,9 @@ pub struct ExecutorParams {
     pub move_acceleration: f64,
     /// Peak acceleration of the lift and the carry (the spoon full), rad/s^2.
     pub carry_acceleration: f64,
+    /// Peak acceleration of a gentle carry's lift and carry, rad/s^2 (at most
+    /// `carry_acceleration`).
+    pub gentle_carry_acceleration: f64,
     /// The dish's tip-up tilt from the lift to the bite transfer, rad.
     pub carry_tilt: f64,
     /// The tilt of a loose bite's carry, rad.
@@ -121,6 +129,12 @@ impl ExecutorRaw {
                 self.carry_acceleration,
                 0.01,
                 20.0,
+            )?,
+            gentle_carry_acceleration: in_range(
+                "executor.gentle_carry_acceleration",
+                self.gentle_carry_acceleration,
+                0.01,
+                self.carry_acceleration,
             )?,
             carry_tilt: in_range("executor.carry_tilt", self.carry_tilt, 0.0, 0.5)?,
             loose_carry_tilt: in_range(

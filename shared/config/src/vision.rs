@@ -185,6 +185,10 @@ pub struct PolicyRaw {
     /// Deep food: a direct scoop in a bowl filled to within this of its rim runs the
     /// difference higher (a shallower bite), m; 0: never.
     pub rim_freeboard: f64,
+    /// Deep food: a direct scoop in a bowl filled to within this of its rim is flagged
+    /// `FLAG_FRAGILE`, and the controller runs it slower (the stroke's wave along the far wall
+    /// pushed droplets over the rim), m; 0: never.
+    pub slow_freeboard: f64,
 }
 
 impl Default for PolicyRaw {
@@ -210,6 +214,7 @@ impl Default for PolicyRaw {
             dig_step: 0.005,
             dig_max: 0.03,
             rim_freeboard: 0.015,
+            slow_freeboard: 0.02,
         }
     }
 }
@@ -274,6 +279,8 @@ pub struct PolicyParams {
     pub dig_max: f64,
     /// Deep food: the fill's distance below the rim under which direct scoops run higher, m.
     pub rim_freeboard: f64,
+    /// Deep food: the fill's distance below the rim under which direct scoops run slower, m.
+    pub slow_freeboard: f64,
 }
 
 impl Default for PolicyParams {
@@ -459,6 +466,7 @@ impl PolicyRaw {
             dig_step: in_range("policy.dig_step", self.dig_step, 0.0, 0.05)?,
             dig_max: in_range("policy.dig_max", self.dig_max, 0.0, 0.06)?,
             rim_freeboard: in_range("policy.rim_freeboard", self.rim_freeboard, 0.0, 0.03)?,
+            slow_freeboard: in_range("policy.slow_freeboard", self.slow_freeboard, 0.0, 0.06)?,
         })
     }
 }

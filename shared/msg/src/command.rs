@@ -45,13 +45,19 @@ pub const FLAG_BOWL_POSE: u32 = 1;
 /// (`executor.loose_carry_tilt`).
 pub const FLAG_LOOSE_BITE: u32 = 2;
 
-/// [`PrimitiveCommand::flags`] bit: the primitive's target is a chunk that breaks when the
-/// dish presses it fast (tofu); the controller runs the primitive slower
+/// [`PrimitiveCommand::flags`] bit: the primitive must run slower, for its target is a chunk
+/// that breaks when the dish presses it fast (tofu), or the bowl is filled so near its rim that
+/// a fast stroke's wave spills over it; the controller runs the primitive slower
 /// (`executor.fragile_slow_down` stretches its demonstrated timing).
 pub const FLAG_FRAGILE: u32 = 4;
 
+/// [`PrimitiveCommand::flags`] bit: the bite is loose food that slides or rolls off the dish
+/// when it is shaken (grains, liquid, paste, jelly cubes); the controller lifts and carries it
+/// at `executor.gentle_carry_acceleration` instead of `carry_acceleration`.
+pub const FLAG_GENTLE_CARRY: u32 = 8;
+
 /// Every [`PrimitiveCommand::flags`] bit a command may carry.
-pub const KNOWN_FLAGS: u32 = FLAG_BOWL_POSE | FLAG_LOOSE_BITE | FLAG_FRAGILE;
+pub const KNOWN_FLAGS: u32 = FLAG_BOWL_POSE | FLAG_LOOSE_BITE | FLAG_FRAGILE | FLAG_GENTLE_CARRY;
 
 /// One primitive to run (vision -> controller).
 ///
@@ -66,7 +72,8 @@ pub struct PrimitiveCommand {
     pub header: Header,
     /// A [`CommandKind`] number.
     pub kind: u32,
-    /// Flags: [`FLAG_BOWL_POSE`], [`FLAG_LOOSE_BITE`], [`FLAG_FRAGILE`]; other bits 0.
+    /// Flags: [`FLAG_BOWL_POSE`], [`FLAG_LOOSE_BITE`], [`FLAG_FRAGILE`], [`FLAG_GENTLE_CARRY`];
+    /// other bits 0.
     pub flags: u32,
     /// Parameters, metres and radians in the bowl frame (see [`CommandKind`]).
     pub params: [f64; 3],
@@ -136,6 +143,17 @@ impl PrimitiveCommand {
     /// Whether the command is flagged a loose bite ([`FLAG_LOOSE_BITE`]).
     pub fn is_loose_bite(&self) -> bool {
         self.flags & FLAG_LOOSE_BITE != 0
+    }
+
+    /// The same command flagged for a gentle carry ([`FLAG_GENTLE_CARRY`]).
+    pub fn gentle_carry(mut self) -> Self {
+        self.flags |= FLAG_GENTLE_CARRY;
+        self
+    }
+
+    /// Whether the command is flagged for a gentle carry ([`FLAG_GENTLE_CARRY`]).
+    pub fn is_gentle_carry(&self) -> bool {
+        self.flags & FLAG_GENTLE_CARRY != 0
     }
 
     /// The same command flagged fragile ([`FLAG_FRAGILE`]).

@@ -118,6 +118,8 @@ pub struct ValidCommand {
     pub loose_bite: bool,
     /// Flagged fragile (`FLAG_FRAGILE`).
     pub fragile: bool,
+    /// Flagged for a gentle carry (`FLAG_GENTLE_CARRY`).
+    pub gentle_carry: bool,
 }
 
 /// Checks `cmd` at `now_ns` against `limits`; `last_sequence` is the newest sequence number
@@ -180,6 +182,7 @@ pub fn validate_command(
         bowl,
         loose_bite: cmd.is_loose_bite(),
         fragile: cmd.is_fragile(),
+        gentle_carry: cmd.is_gentle_carry(),
     })
 }
 
@@ -275,10 +278,12 @@ mod tests {
         }
         assert!(!check(&inside).unwrap().loose_bite);
         assert!(check(&inside.loose_bite()).unwrap().loose_bite);
+        assert!(!check(&inside).unwrap().gentle_carry);
+        assert!(check(&inside.gentle_carry()).unwrap().gentle_carry);
         assert!(!check(&inside).unwrap().fragile);
         assert!(check(&inside.fragile()).unwrap().fragile);
         let mut flagged = inside;
-        flagged.flags |= 8;
+        flagged.flags |= 16;
         assert_eq!(check(&flagged), Err(CommandRefusal::UnknownFlags));
     }
 

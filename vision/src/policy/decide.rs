@@ -140,6 +140,8 @@ pub struct PolicyParams {
     /// Deep food: a fill closer than this to the rim scoops the difference higher, m
     /// ([`decide_deep`]).
     pub rim_freeboard: f32,
+    /// Deep food: a fill closer than this to the rim is scooped slower, m ([`slows_near_rim`]).
+    pub slow_freeboard: f32,
 }
 
 impl PolicyParams {
@@ -170,6 +172,7 @@ impl PolicyParams {
                 max: p.dig_max as f32,
             },
             rim_freeboard: p.rim_freeboard as f32,
+            slow_freeboard: p.slow_freeboard as f32,
         }
     }
 }
@@ -689,6 +692,24 @@ pub fn decide_deep(
 /// spill past 1 % (cereal and water at 5.5 cm on seed 20261227: 1.2 %).
 pub fn rim_raise(h: f32, geometry: &BowlGeometry, params: &PolicyParams) -> f32 {
     (params.rim_freeboard - (geometry.depth - h)).max(0.0)
+}
+
+/// Whether LAVA's `decision` for deep food at DepthNet's depth `h` (m) runs slower (flagged
+/// `FLAG_FRAGILE`): a direct scoop in a bowl filled to within `slow_freeboard` of its rim. Once
+/// the dig has sent the scoop under a crater, its stroke along the floor of a full bowl pushes a
+/// wave up the far wall, and in the bowl world single droplets and grains went over the rim
+/// (water at 5.5 cm on seed 20261254: 4 of 7 bowls spilled 1 or 2 droplets, in strokes dug
+/// 13 to 15 mm under h; with the strokes at half speed none of the 4, in 4 to 13 % more time).
+/// A non-finite `h` never slows.
+pub fn slows_near_rim(
+    decision: &Decision,
+    h: f32,
+    geometry: &BowlGeometry,
+    params: &PolicyParams,
+) -> bool {
+    matches!(decision.action, Action::DirectScoop { .. })
+        && h.is_finite()
+        && geometry.depth - h < params.slow_freeboard
 }
 
 /// Why food no network found is scooped.

@@ -65,7 +65,9 @@
 //! DepthNet, reading the food around it, barely sees (the paper does not say). In a bowl
 //! filled to within `policy.rim_freeboard` of its rim the scoop runs the difference higher
 //! (`decide::rim_raise`): a full dish's heap fell off on the carry out of the bowl and the
-//! stroke's rise along the far wall pushed food over the rim (the paper does not say). The direct
+//! stroke's rise along the far wall pushed food over the rim (the paper does not say); within
+//! `policy.slow_freeboard` of it the direct scoop is also flagged fragile and runs slower
+//! (`decide::slows_near_rim`: its wave along the floor carried droplets over). The direct
 //! scoop runs the floor clearance over the bowl's curved floor, where loose food gathers, and
 //! the bare edge of the spoon gets under 12 mm grains. Once `policy.sparse_floor_visible` of the
 //! floor shows through deep food (`decide::shows_sparse_layer`), the rest of the bowl is scooped
@@ -96,6 +98,12 @@
 //! (`pipeline::Outcome::fragile`, `FLAG_FRAGILE`): the controller runs it slower
 //! (`executor.fragile_slow_down`), for a dish landing fast on a crowded tofu chunk breaks it;
 //! fruit pieces are rigid and go at full speed.
+//! Every command of LAVA's for deep food (the deep primitive's, and the sparse last layer's
+//! strokes) and in a jelly bowl is flagged for a gentle carry (`pipeline::Outcome::gentle_carry`,
+//! `FLAG_GENTLE_CARRY`): the controller lifts and carries the bite at
+//! `executor.gentle_carry_acceleration`, for a shaken dish sheds grains, droplets and cubes over
+//! its rim on the way to the mouth (the paper does not say; the README's "The gentle carry"
+//! has the figures). Chunks are carried at the usual pace.
 //!
 //! Bowl clear: no chunk or jelly region of at least `policy.min_food_area_px` in the bowl and
 //! at least `policy.clear_floor_visible` of its floor showing as bowl (wide: food a network
@@ -130,10 +138,10 @@ pub mod stuck;
 pub use baselines::{decide_fts, LavaLow, LavaLowParams, PolicyKind};
 pub use decide::{
     called_deep_bowl, decide_deep, decide_wide, food_is_deep, holds_bed, jelly_sweep, jelly_turn,
-    marks_deep_bowl, region_of, shows_jelly, shows_sparse_layer, sweep_sparse_layer, vary_stuck,
-    Action, Decision, PolicyParams, Region, BED_FLOOR_VISIBLE, DEEP_BOWL_P, DEEP_DONE,
-    DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP, JELLY_SWEEPS, SPARSE_SCOOP,
-    STUCK_ALIGNED, STUCK_TURNED,
+    marks_deep_bowl, region_of, shows_jelly, shows_sparse_layer, slows_near_rim,
+    sweep_sparse_layer, vary_stuck, Action, Decision, PolicyParams, Region, BED_FLOOR_VISIBLE,
+    DEEP_BOWL_P, DEEP_DONE, DEEP_FLOOR_HIDDEN, HIDDEN_SCOOP, JELLY_SCOOP, JELLY_SWEEP,
+    JELLY_SWEEPS, SPARSE_SCOOP, STUCK_ALIGNED, STUCK_TURNED,
 };
 pub use dig::{DeepDig, DigParams};
 pub use geometry::CameraView;
