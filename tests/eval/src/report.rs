@@ -79,6 +79,17 @@ fn pct_spill(v: f64) -> String {
     format!("{:.4} %", v * 100.0)
 }
 
+/// `a` and `b` as [`pct_spill`] writes them, with as many more decimals (up to 8) as it takes
+/// for two different values to read differently (one droplet of a 427-droplet bowl against one
+/// of a 431-droplet bowl).
+fn pct_spill_pair(a: f64, b: f64) -> (String, String) {
+    let write = |v: f64, d: usize| format!("{:.d$} %", v * 100.0);
+    let d = (4..=8)
+        .find(|&d| write(a, d) != write(b, d))
+        .unwrap_or(8);
+    (write(a, d), write(b, d))
+}
+
 /// `policy`'s bowls of food family `family`.
 fn bowls_of<'a>(
     rows: &'a [BowlRow],
@@ -177,10 +188,9 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
                 ));
             }
             if l.spillage.mean > o.spillage.mean {
+                let (mine, theirs) = pct_spill_pair(l.spillage.mean, o.spillage.mean);
                 out.push(format!(
-                    "{g}: LAVA spills {} of the food, more than {name}'s {} ({}).",
-                    pct_spill(l.spillage.mean),
-                    pct_spill(o.spillage.mean),
+                    "{g}: LAVA spills {mine} of the food, more than {name}'s {theirs} ({}).",
                     spilled_in(rows, g, "lava")
                 ));
             } else if l.spillage.mean == o.spillage.mean {
@@ -355,6 +365,17 @@ pub fn write_report(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn two_different_spills_never_read_the_same() {
+        let (a, b) = pct_spill_pair(0.00234 / 21.0, 0.00233 / 21.0);
+        assert_ne!(a, b);
+        assert_eq!((a.as_str(), b.as_str()), ("0.01114 %", "0.01110 %"));
+        assert_eq!(
+            pct_spill_pair(0.001, 0.0005),
+            ("0.1000 %".to_owned(), "0.0500 %".to_owned())
+        );
+    }
 
     fn partial(spill_fraction: f64, broken: u32) -> BowlRow {
         BowlRow {
