@@ -699,7 +699,7 @@ pub fn rim_raise(h: f32, geometry: &BowlGeometry, params: &PolicyParams) -> f32 
 /// the dig has sent the scoop under a crater, its stroke along the floor of a full bowl pushes a
 /// wave up the far wall, and in the bowl world single droplets and grains went over the rim
 /// (water at 5.5 cm on seed 20261254: 4 of 7 bowls spilled 1 or 2 droplets, in strokes dug
-/// 13 to 15 mm under h; with the strokes at half speed none of the 4, in 4 to 13 % more time).
+/// 13 to 15 mm under h; with the strokes at half speed none of the 4, in 4 to 14 % more time).
 /// A non-finite `h` never slows.
 pub fn slows_near_rim(
     decision: &Decision,
