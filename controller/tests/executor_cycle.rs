@@ -488,19 +488,19 @@ fn the_lift_and_the_carry_keep_the_carry_acceleration_not_the_move_acceleration(
         "move_acceleration changed the carry"
     );
     let (lift_c, carry_c) = plan(0.7, 0.35);
-    assert!(
-        lift_c.duration() > lift.duration(),
-        "{} s",
-        lift_c.duration()
-    );
-    assert!(
-        carry_c.duration() > carry.duration(),
-        "{} s",
-        carry_c.duration()
-    );
-    for (leg, m) in [("lift", &lift_c), ("carry", &carry_c)] {
-        let peak = peak_acceleration(m);
-        assert!(peak <= 0.35 * 1.05, "{leg}: {peak} rad/s^2");
+    assert_slower_within((&lift, &carry), (&lift_c, &carry_c), 0.35);
+}
+
+/// The `slow` lift and carry each take longer than the `fast` ones, and keep `limit` (rad/s^2).
+fn assert_slower_within(
+    fast: (&lava_bc::via_move::ViaMove, &lava_bc::via_move::ViaMove),
+    slow: (&lava_bc::via_move::ViaMove, &lava_bc::via_move::ViaMove),
+    limit: f64,
+) {
+    for (leg, f, s) in [("lift", fast.0, slow.0), ("carry", fast.1, slow.1)] {
+        assert!(s.duration() > f.duration(), "{leg}: {} s", s.duration());
+        let peak = peak_acceleration(s);
+        assert!(peak <= limit * 1.05, "{leg}: {peak} rad/s^2");
     }
 }
 
@@ -518,21 +518,9 @@ fn a_bite_flagged_for_a_gentle_carry_keeps_the_gentle_carry_acceleration() {
     };
     let (lift, carry) = plan(CarryPace::Normal);
     let (lift_g, carry_g) = plan(CarryPace::Gentle);
-    assert!(
-        lift_g.duration() > lift.duration(),
-        "{} s",
-        lift_g.duration()
+    assert_slower_within(
+        (&lift, &carry),
+        (&lift_g, &carry_g),
+        exec.gentle_carry_acceleration,
     );
-    assert!(
-        carry_g.duration() > carry.duration(),
-        "{} s",
-        carry_g.duration()
-    );
-    for (leg, m) in [("lift", &lift_g), ("carry", &carry_g)] {
-        let peak = peak_acceleration(m);
-        assert!(
-            peak <= exec.gentle_carry_acceleration * 1.05,
-            "{leg}: {peak} rad/s^2"
-        );
-    }
 }

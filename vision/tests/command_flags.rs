@@ -33,26 +33,17 @@ fn flags(kind: PolicyKind, food: FoodKind) -> (bool, bool, bool) {
 
 #[test]
 fn lava_flags_jelly_bites_loose_primitives_at_tofu_fragile_loose_food_gentle_and_no_others() {
-    assert_eq!(
-        flags(PolicyKind::Lava, FoodKind::Jelly),
-        (true, false, true)
-    );
-    assert_eq!(
-        flags(PolicyKind::Lava, FoodKind::Tofu),
-        (false, true, false)
-    );
-    assert_eq!(
-        flags(PolicyKind::Lava, FoodKind::Fruit),
-        (false, false, false)
-    );
-    assert_eq!(
-        flags(PolicyKind::Lava, FoodKind::Cereal),
-        (false, false, true)
-    );
-    assert_eq!(
-        flags(PolicyKind::Lava, FoodKind::Yogurt),
-        (false, false, true)
-    );
+    // (loose bite, fragile, gentle carry) of LAVA's first command.
+    let lava = [
+        (FoodKind::Jelly, (true, false, true)),
+        (FoodKind::Tofu, (false, true, false)),
+        (FoodKind::Fruit, (false, false, false)),
+        (FoodKind::Cereal, (false, false, true)),
+        (FoodKind::Yogurt, (false, false, true)),
+    ];
+    for (food, want) in lava {
+        assert_eq!(flags(PolicyKind::Lava, food), want, "{food:?}");
+    }
     for kind in [PolicyKind::LavaLow, PolicyKind::Fts] {
         for food in [FoodKind::Jelly, FoodKind::Tofu, FoodKind::Cereal] {
             assert_eq!(

@@ -263,6 +263,27 @@ fn a_bowl_filled_near_its_rim_is_scooped_higher_by_what_its_freeboard_lacks() {
 }
 
 #[test]
+fn only_a_direct_scoop_in_a_bowl_filled_near_its_rim_runs_slower() {
+    use lava_vision::policy::slows_near_rim;
+    let r = rig();
+    let rim = r.geometry.depth;
+    let near = r.params.slow_freeboard;
+    assert!(near > 0.005, "the shipped slow freeboard is {near}");
+    let slows = |h: f32| {
+        let d = decide_deep(h, None, 0.0, &r.geometry, &r.params).unwrap();
+        slows_near_rim(&d, h, &r.geometry, &r.params)
+    };
+    assert!(slows(rim - near + 0.002));
+    assert!(!slows(rim - near - 0.002));
+    // A bowl done, or a non-finite level, never slows.
+    let done = decide_deep(0.0, Some(1.0), 0.0, &r.geometry, &r.params).unwrap();
+    assert_eq!(done.action, Action::BowlDone);
+    assert!(!slows_near_rim(&done, rim, &r.geometry, &r.params));
+    let scoop = decide_deep(rim, None, 0.0, &r.geometry, &r.params).unwrap();
+    assert!(!slows_near_rim(&scoop, f32::NAN, &r.geometry, &r.params));
+}
+
+#[test]
 fn a_dig_sends_the_direct_scoop_deeper_than_h_but_never_under_the_shallowest_depth() {
     let r = rig();
     let depth_of = |h: f32, dig: f32| match decide_deep(h, None, dig, &r.geometry, &r.params)

@@ -84,9 +84,7 @@ fn pct_spill(v: f64) -> String {
 /// of a 431-droplet bowl).
 fn pct_spill_pair(a: f64, b: f64) -> (String, String) {
     let write = |v: f64, d: usize| format!("{:.d$} %", v * 100.0);
-    let d = (4..=8)
-        .find(|&d| write(a, d) != write(b, d))
-        .unwrap_or(8);
+    let d = (4..=8).find(|&d| write(a, d) != write(b, d)).unwrap_or(8);
     (write(a, d), write(b, d))
 }
 
