@@ -37,9 +37,10 @@ pub struct ExecutorRaw {
     /// jelly cubes, that roll on the dish and off a heap of them), rad.
     pub loose_carry_tilt: f64,
     /// A primitive flagged fragile (`FLAG_FRAGILE`: its target is a chunk that breaks when the
-    /// dish presses it fast, tofu, or it strokes through a bowl filled near its rim) has its demonstrated timing stretched this many times before
-    /// the joint limits apply (they slow most strokes already: at 2.0 a wall-guided scoop
-    /// from the observation pose takes 12 % longer).
+    /// dish presses it fast, tofu, or it strokes through a bowl filled near its rim) has its
+    /// demonstrated timing stretched this many times before the joint limits apply (they slow
+    /// most strokes already: at 2.0 a wall-guided scoop from the observation pose takes 12 %
+    /// longer).
     pub fragile_slow_down: f64,
     /// While waiting, the command stream counts as stale after this long without a message, s.
     pub vision_stale_after_s: f64,

@@ -41,6 +41,19 @@ fn out_of_range_names_file_field_value_and_limit() {
 }
 
 #[test]
+fn a_gentle_carry_faster_than_the_carry_is_refused_with_the_carry_as_its_limit() {
+    let err = from_str::<ControllerFile>(
+        "[executor]\ncarry_acceleration = 0.3\ngentle_carry_acceleration = 0.5\n",
+        Path::new("c.toml"),
+    )
+    .unwrap_err();
+    let text = err.to_string();
+    for part in ["c.toml", "executor.gentle_carry_acceleration", "0.5", "0.3"] {
+        assert!(text.contains(part), "{text} lacks {part}");
+    }
+}
+
+#[test]
 fn unknown_key_is_refused_with_its_line() {
     let err = from_str::<SimFile>(
         "[arm]\nmax_speed = 1.0\nwarp_drive = 3\n",
