@@ -524,3 +524,59 @@ fn a_bite_flagged_for_a_gentle_carry_keeps_the_gentle_carry_acceleration() {
         exec.gentle_carry_acceleration,
     );
 }
+
+/// The straight lift the executor makes in place of a planned `lift` displaced 0.1 rad off the
+/// trajectory's end (never from the worker) for a bite flagged `gentle` or not.
+fn replaced_lift(gentle: bool) -> lava_bc::via_move::ViaMove {
+    use lava_bc::min_jerk::MinJerkMove;
+    use lava_bc::via_move::ViaMove;
+    let mut rig = Rig::new();
+    to_wait(&mut rig);
+    let cmd = PrimitiveCommand::wall_guided_scoop(rig.header(1), 0.03, 0.5);
+    let cmd = if gentle { cmd.gentle_carry() } else { cmd };
+    rig.tick_with(Some(&cmd), false);
+    let worker = rig.worker.clone();
+    assert!(rig.handoff.serve(|req, buffer| {
+        let mut ready = worker.plan(req, buffer)?;
+        let mut from = ready.end_q;
+        from[0] += 0.1;
+        ready.lift = ViaMove::straight(&MinJerkMove {
+            from,
+            to: ready.lift.end(),
+            duration: 0.2,
+        });
+        Some(ready)
+    }));
+    for _ in 0..MAX_TICKS {
+        if let Mode::Move {
+            stage: ControllerState::Lift,
+            motion,
+            ..
+        } = rig.executor.mode()
+        {
+            return *motion;
+        }
+        let hb = rig
+            .ticks
+            .is_multiple_of(50)
+            .then(|| PrimitiveCommand::heartbeat(rig.header(0)));
+        rig.tick_with(hb.as_ref(), false);
+    }
+    panic!("never lifted: {:?}", rig.executor.state());
+}
+
+#[test]
+fn a_lift_the_executor_replaces_keeps_the_bites_carry_acceleration() {
+    let exec = ControllerConfig::default().executor;
+    let (normal, gentle) = (replaced_lift(false), replaced_lift(true));
+    for m in [&normal, &gentle] {
+        assert!(m.duration() > 0.2, "the displaced 0.2 s lift was kept");
+    }
+    assert!(peak_acceleration(&normal) <= exec.carry_acceleration * 1.05);
+    let peak = peak_acceleration(&gentle);
+    assert!(
+        peak <= exec.gentle_carry_acceleration * 1.05,
+        "{peak} rad/s^2"
+    );
+    assert!(gentle.duration() > normal.duration());
+}

@@ -178,8 +178,8 @@ pub struct CarryPlanner {
     lift_height: f64,
     transfer: TransferPose,
     max_velocity: [f64; 6],
-    max_acceleration: [f64; 6],
-    gentle_acceleration: [f64; 6],
+    carry_acceleration: f64,
+    gentle_acceleration: f64,
     settled_tilt: f64,
     loose_tilt: f64,
 }
@@ -193,10 +193,18 @@ impl CarryPlanner {
             lift_height: params.lift_height,
             transfer: params.transfer,
             max_velocity: [params.move_velocity; 6],
-            max_acceleration: [params.carry_acceleration; 6],
-            gentle_acceleration: [params.gentle_carry_acceleration; 6],
+            carry_acceleration: params.carry_acceleration,
+            gentle_acceleration: params.gentle_carry_acceleration,
             settled_tilt: params.carry_tilt,
             loose_tilt: params.loose_carry_tilt,
+        }
+    }
+
+    /// The joint acceleration the lift and the carry keep at `pace`, rad/s^2.
+    pub fn acceleration(&self, pace: CarryPace) -> f64 {
+        match pace {
+            CarryPace::Normal => self.carry_acceleration,
+            CarryPace::Gentle => self.gentle_acceleration,
         }
     }
 
@@ -224,12 +232,9 @@ impl CarryPlanner {
             Bite::Settled => self.settled_tilt,
             Bite::Loose => self.loose_tilt,
         };
-        let acceleration = match pace {
-            CarryPace::Normal => &self.max_acceleration,
-            CarryPace::Gentle => &self.gentle_acceleration,
-        };
+        let acceleration = [self.acceleration(pace); 6];
         let build = |leg: &'static str, points: &[[f64; 6]]| {
-            ViaMove::new(points, &self.max_velocity, acceleration, MIN_VIA_DURATION)
+            ViaMove::new(points, &self.max_velocity, &acceleration, MIN_VIA_DURATION)
                 .map_err(|source| CarryPlanError::Build { leg, source })
         };
         let end = self.arm.tool_pose(end_q);

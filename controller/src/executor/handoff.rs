@@ -92,6 +92,10 @@ pub struct PlanReady {
     /// paths; the plain joint move where no level path is fast enough
     /// ([`CarryPlanner::plan`](super::carry::CarryPlanner::plan)).
     pub carry: ViaMove,
+    /// The joint acceleration the lift and the carry keep, rad/s^2 (`carry_acceleration`, or
+    /// `gentle_carry_acceleration` for a bite flagged for a gentle carry): a move the executor
+    /// makes in their place keeps it too.
+    pub carry_acceleration: f64,
 }
 
 /// What the worker answered.
@@ -291,6 +295,7 @@ mod tests {
                 to: [0.3; 6],
                 duration: 2.0,
             }),
+            carry_acceleration: 0.35,
         };
         assert!(h.serve(|req, buf| {
             assert_eq!((req.sequence, req.slot), (1, Slot::B));
@@ -323,6 +328,7 @@ mod tests {
                         end_q: [0.0; 6],
                         lift: still(),
                         carry: still(),
+                        carry_acceleration: 0.35,
                     })
                 });
                 std::thread::yield_now();

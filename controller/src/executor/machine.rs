@@ -73,6 +73,8 @@ pub struct Executor {
     target: [f64; 6],
     /// The carry to the bite-transfer pose, made after the lift.
     carry: ViaMove,
+    /// The joint acceleration the lift and the carry keep, rad/s^2 ([`PlanReady`]).
+    carry_acceleration: f64,
     pending: Option<ValidCommand>,
     next_slot: Slot,
     last_sequence: u64,
@@ -104,6 +106,7 @@ impl Executor {
                 to: [0.0; 6],
                 duration: MIN_MOVE_DURATION,
             }),
+            carry_acceleration: params.carry_acceleration,
             pending: None,
             next_slot: Slot::A,
             last_sequence: 0,
@@ -303,6 +306,7 @@ impl Executor {
         if te >= ready.duration {
             self.target = ready.end_q;
             self.carry = ready.carry;
+            self.carry_acceleration = ready.carry_acceleration;
             self.start_via(sequence, ControllerState::Lift, ready.lift, t);
             return Next::Again;
         }
@@ -379,16 +383,14 @@ impl Executor {
     }
 
     /// Starts the planner's `motion`; one that does not start at the target (never, from the
-    /// worker) is replaced by a straight move to its end, so the target stays continuous (at
-    /// `carry_acceleration` for the lift and the carry: the spoon holds the bite).
+    /// worker) is replaced by a straight move to its end, so the target stays continuous (the
+    /// lift and the carry at the plan's carry acceleration: the spoon holds the bite).
     fn start_via(&mut self, sequence: u64, stage: ControllerState, motion: ViaMove, t: f64) {
         let motion = if motion.start() == self.target {
             motion
         } else {
             let a = match stage {
-                ControllerState::Lift | ControllerState::MoveToTransfer => {
-                    self.params.carry_acceleration
-                }
+                ControllerState::Lift | ControllerState::MoveToTransfer => self.carry_acceleration,
                 _ => self.params.move_acceleration,
             };
             ViaMove::straight(&self.point_move_at(self.target, motion.end(), a))

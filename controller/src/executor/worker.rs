@@ -133,6 +133,7 @@ impl PlanWorker {
             end_q,
             lift,
             carry,
+            carry_acceleration: self.carry.acceleration(pace),
         })
     }
 

@@ -24,7 +24,7 @@ pub struct RunInfo {
     pub seed: u64,
     /// Wall time of the sweep, s (a merge: its inputs' wall times summed; 0: unknown).
     pub wall_s: f64,
-    /// Jobs.
+    /// Jobs run in parallel (a merge: the most any of its runs used).
     pub jobs: usize,
     /// The outcome thresholds the rows were classified with.
     pub success: lava_config::SuccessThresholds,
@@ -275,13 +275,17 @@ fn produced_by(out: &mut String, rows: &[BowlRow], info: &RunInfo) {
         (true, false) => format!(", {:.0} s wall time", info.wall_s),
         (true, true) => format!(", {:.0} s wall time summed over the runs", info.wall_s),
     };
+    let jobs = if joins {
+        format!("up to {} jobs per run", info.jobs)
+    } else {
+        format!("{} jobs", info.jobs)
+    };
     let _ = write!(
         out,
-        "Produced by `{}` (sweep seed {}, {} bowls, {} jobs{wall})",
+        "Produced by `{}` (sweep seed {}, {} bowls, {jobs}{wall})",
         info.command,
         info.seed,
         rows.len(),
-        info.jobs,
     );
     if joins {
         let n = info.runs.len();
@@ -428,7 +432,7 @@ mod tests {
         let mut out = String::new();
         let runs = [run, "lava-eval run --seed 5 --policies fts --out b"];
         produced_by(&mut out, &rows, &info("lava-eval merge a b --out m", &runs));
-        assert!(out.contains("summed over the runs) from the rows of 2 runs:\n\n- `lava-eval run --seed 5 --out a`\n- `lava-eval run --seed 5 --policies fts --out b`\n"), "{out}");
+        assert!(out.contains("(sweep seed 5, 1 bowls, up to 2 jobs per run, 60 s wall time summed over the runs) from the rows of 2 runs:\n\n- `lava-eval run --seed 5 --out a`\n- `lava-eval run --seed 5 --policies fts --out b`\n"), "{out}");
     }
 
     #[test]

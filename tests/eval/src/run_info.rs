@@ -82,7 +82,9 @@ pub fn read_run_info(dir: &Path) -> anyhow::Result<RunInfo> {
 }
 
 /// The run info of a merge of `dirs` by `command`: the shards' sweep seed and thresholds,
-/// their wall times summed, their jobs added up and each of their runs named once.
+/// their wall times summed, the most jobs any of them ran in parallel (runs on one machine
+/// follow each other; a sum of their jobs would read as parallelism no run had) and each of
+/// their runs named once.
 pub fn merged_info(dirs: &[PathBuf], command: String) -> anyhow::Result<RunInfo> {
     let shards = dirs
         .iter()
@@ -118,7 +120,7 @@ pub fn merged_info(dirs: &[PathBuf], command: String) -> anyhow::Result<RunInfo>
         runs,
         seed: first.seed,
         wall_s: shards.iter().map(|s| s.wall_s).sum(),
-        jobs: shards.iter().map(|s| s.jobs).sum(),
+        jobs: shards.iter().map(|s| s.jobs).max().unwrap_or(first.jobs),
         success: first.success,
     })
 }
@@ -149,10 +151,15 @@ mod tests {
     #[test]
     fn a_merge_names_the_shards_sweep_and_sums_their_time() {
         let a = folder("a", &info(7, 100.0));
-        let b = folder("b", &info(7, 50.0));
-        let m = merged_info(&[a.clone(), b], "lava-eval merge".into()).unwrap();
+        let mut one_job = info(7, 50.0);
+        one_job.jobs = 1;
+        let b = folder("b", &one_job);
+        let m = merged_info(&[a.clone(), b.clone()], "lava-eval merge".into()).unwrap();
         assert_eq!(m.seed, 7);
-        assert_eq!(m.jobs, 4);
+        // A 2-job and a 1-job shard are not a 3-job run: the most any run used, in any order.
+        assert_eq!(m.jobs, 2);
+        let swapped = merged_info(&[b, a.clone()], "lava-eval merge".into()).unwrap();
+        assert_eq!(swapped.jobs, 2);
         assert!((m.wall_s - 150.0).abs() < 1e-9);
         assert_eq!(m.command, "lava-eval merge");
         // Two shards run by one command line name it once.
