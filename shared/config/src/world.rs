@@ -224,9 +224,6 @@ pub struct PhysicsRaw {
     pub dt: f64,
     /// Solver iterations per step.
     pub solver_iterations: i64,
-    /// Loose food this far from the spoon (and at rest) is held still as the bed it lies in,
-    /// m; 0: never (see `lava_sim::scene::far_field`).
-    pub far_field_radius: f64,
 }
 
 impl Default for PhysicsRaw {
@@ -234,7 +231,6 @@ impl Default for PhysicsRaw {
         PhysicsRaw {
             dt: 0.002,
             solver_iterations: 4,
-            far_field_radius: 0.0,
         }
     }
 }
@@ -296,8 +292,6 @@ pub struct WorldConfig {
     pub dt: f64,
     /// Solver iterations.
     pub solver_iterations: usize,
-    /// Loose food at rest this far from the spoon is held still, m (0: never).
-    pub far_field_radius: f64,
     /// Cleared threshold (fraction of the initial food).
     pub cleared_fraction: f64,
     /// Lift height above the rim, m.
@@ -436,12 +430,6 @@ impl WorldFile {
                 1,
                 32,
             )? as usize,
-            far_field_radius: in_range(
-                "physics.far_field_radius",
-                self.physics.far_field_radius,
-                0.0,
-                1.0,
-            )?,
             cleared_fraction: in_range(
                 "measure.cleared_fraction",
                 self.measure.cleared_fraction,

@@ -9,7 +9,6 @@
 
 use crate::scene::bowl::{bowl_pose, BowlBody};
 use crate::scene::error::SceneError;
-use crate::scene::far_field::FarField;
 use crate::scene::food::{self, Chunk, FoodBody};
 use crate::scene::spoon::{Spoon, STUCK_MARGIN};
 use crate::scene::tally::{Bite, LiftTracker, Tally};
@@ -27,7 +26,6 @@ pub struct BowlWorld {
     spoon: Spoon,
     food: Vec<FoodBody>,
     chunks: Vec<Chunk>,
-    far_field: FarField,
     initial: f64,
     steps: u64,
     lift: LiftTracker,
@@ -97,7 +95,6 @@ impl BowlWorld {
             at_transfer: false,
             lifts: 0,
             interventions: 0,
-            far_field: FarField::new(cfg.far_field_radius, &spawned.bodies, &spawned.chunks),
             cfg: cfg.clone(),
             physics,
             bowl,
@@ -179,14 +176,6 @@ impl BowlWorld {
 
     /// Advances the world by one period.
     pub fn step(&mut self) {
-        self.far_field.update(
-            self.steps,
-            self.cfg.dt,
-            &mut self.physics,
-            &self.food,
-            &self.spoon,
-            &self.bowl,
-        );
         self.physics.step();
         self.steps += 1;
         self.break_joints();
@@ -298,7 +287,6 @@ impl BowlWorld {
     /// turns with it, at rest. Counted as an intervention.
     pub fn rotate_contents(&mut self, angle: f64) {
         self.interventions += 1;
-        self.far_field.release_all(&mut self.physics, &self.food);
         let turn = self.bowl.pose
             * Isometry3::rotation(nalgebra::Vector3::z() * angle)
             * self.bowl.pose.inverse();

@@ -70,7 +70,6 @@ pub mod commands;
 pub mod convert;
 pub mod driver;
 pub mod error;
-pub mod far_field;
 pub mod food;
 pub mod placement;
 pub mod script;

@@ -32,7 +32,7 @@ use rapier3d::math::Vector;
 use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
 
 /// Plate thickness, m.
-pub const PLATE: f64 = 0.003;
+const PLATE: f64 = 0.003;
 
 /// How far outside the dish (below its floor, beyond its edges and tip) a food centre still
 /// rides with the spoon, m (contact slop and a grain wedged at the rim).
