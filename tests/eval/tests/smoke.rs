@@ -104,7 +104,7 @@ fn phases_add_up(timing: &Path) {
 }
 
 /// The bowl the three-process meal test clears (`lava-sim serve --setup tofu-3 --seed 5`,
-/// tests/system/tests/meal.rs), run in process on the virtual clock: cleared there too.
+/// tests/system/tests/meal.rs), run in process on the virtual clock: a success there too.
 #[test]
 fn the_meal_tests_bowl_is_cleared_in_process_too() {
     let base = out_dir("twin");
@@ -136,9 +136,10 @@ fn the_meal_tests_bowl_is_cleared_in_process_too() {
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
     assert_eq!(col("seed"), "5", "{csv}");
-    assert!(
-        col("outcome") == "success" || col("outcome") == "partial",
-        "not cleared: {csv}"
+    assert_eq!(
+        col("outcome"),
+        "success",
+        "not a success (cleared with no spillage and no chunk broken): {csv}"
     );
     assert_eq!(col("cleared"), "true", "{csv}");
 }

@@ -1,8 +1,8 @@
 //! A whole meal with the three real processes: `lava-sim serve --setup tofu-3` (bowl world,
 //! camera and truth over iceoryx2, RTDE), `lava-controller run` and `lava-vision run`. The bowl
-//! must be cleared (emptied by bites: the paper's success, or a partial success with some
-//! spillage or breakage), read from the simulator's own tally on its dashboard, with 0 limit
-//! violations.
+//! must be a success (emptied by bites with no spillage and no chunk broken: the paper's
+//! definition, `lava_config::SuccessThresholds`), read from the simulator's own tally on its
+//! dashboard, with 0 limit violations.
 
 #![allow(
     clippy::unwrap_used,
@@ -77,10 +77,10 @@ fn three_processes_clear_a_small_bowl() {
     std::thread::sleep(Duration::from_secs(3));
     let t = tally(&sim);
     let decisions = vision.decisions();
-    // Cleared: emptied by bites (success, or partial with some spillage or breakage).
+    // A success by the paper's definition: emptied by bites, no spillage, no chunk broken.
     println!("tally: {t}");
     assert!(
-        t["outcome"] == "success" || t["outcome"] == "partial",
+        t["outcome"] == "success",
         "tally {t}\n{} decisions: {decisions:#?}\nvision log:\n{}",
         decisions.len(),
         vision.log_text()
