@@ -117,6 +117,65 @@ fn spilled_in(rows: &[BowlRow], family: &str, policy: &str) -> String {
     }
 }
 
+/// The mean fraction of the food `policy` ate in its bowls of `family` (0 with no bowls).
+fn eaten_in(rows: &[BowlRow], family: &str, policy: &str) -> f64 {
+    let (n, sum) = bowls_of(rows, family, policy)
+        .fold((0usize, 0.0), |(n, s), r| (n + 1, s + r.eaten_fraction));
+    if n == 0 {
+        0.0
+    } else {
+        sum / n as f64
+    }
+}
+
+/// Why a baseline spilled less than LAVA, where the rows say so: it ate less of the food (a
+/// spoon that lifts little spills little); empty where it ate as much.
+fn ate_less(rows: &[BowlRow], family: &str, name: &str) -> String {
+    let (mine, theirs) = (eaten_in(rows, family, "lava"), eaten_in(rows, family, name));
+    if theirs < mine {
+        format!(
+            "; {name} ate {} of the food, LAVA {}",
+            pct(theirs),
+            pct(mine)
+        )
+    } else {
+        String::new()
+    }
+}
+
+/// The set-ups where LAVA takes longer to clear a bowl than a baseline that cleared some of
+/// them, one line each (the family's comparison can hide them: the goal is per family).
+fn slower_setups(setups: &[Summary]) -> Vec<String> {
+    let mut out = Vec::new();
+    for l in setups
+        .iter()
+        .filter(|s| s.policy == PolicyKind::Lava.name())
+    {
+        for o in setups
+            .iter()
+            .filter(|s| s.group == l.group && s.policy != l.policy)
+        {
+            if let (Some(mine), Some(theirs)) = (&l.time_s, &o.time_s) {
+                if mine.mean > theirs.mean {
+                    out.push(format!(
+                        "{}: LAVA {:.0} s against {}'s {:.0} s ({:.1} against {:.1} attempts; {} cleared {} of {})",
+                        l.group,
+                        mine.mean,
+                        o.policy,
+                        theirs.mean,
+                        l.attempts.mean,
+                        o.attempts.mean,
+                        o.policy,
+                        o.cleared,
+                        o.bowls
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// How `policy` cleared its cleared bowls of `family`: successes, partials, and how many of
 /// the partials broke a chunk (the others spilled).
 fn cleared_as(rows: &[BowlRow], family: &str, policy: &str) -> String {
@@ -188,8 +247,9 @@ fn misses(rows: &[BowlRow], families: &[Summary]) -> Vec<String> {
             if l.spillage.mean > o.spillage.mean {
                 let (mine, theirs) = pct_spill_pair(l.spillage.mean, o.spillage.mean);
                 out.push(format!(
-                    "{g}: LAVA spills {mine} of the food, more than {name}'s {theirs} ({}).",
-                    spilled_in(rows, g, "lava")
+                    "{g}: LAVA spills {mine} of the food, more than {name}'s {theirs} ({}{}).",
+                    spilled_in(rows, g, "lava"),
+                    ate_less(rows, g, name)
                 ));
             } else if l.spillage.mean == o.spillage.mean {
                 out.push(format!(
@@ -338,7 +398,8 @@ pub fn write_report(
     let _ = writeln!(out, "\n## Per food family\n");
     table(&mut out, &families, "family");
     let _ = writeln!(out, "\n## Per set-up\n");
-    table(&mut out, &summarise(rows, |r| r.setup.clone()), "set-up");
+    let setups = summarise(rows, |r| r.setup.clone());
+    table(&mut out, &setups, "set-up");
     let _ = writeln!(out, "\n## Plots\n");
     for p in plots {
         if let Some(name) = p.file_name().and_then(|n| n.to_str()) {
@@ -351,6 +412,16 @@ pub fn write_report(
         let _ = writeln!(out, "Every goal is met: LAVA >= 95 % success, and ahead of both baselines on success, spillage and breakage in every family, and on time where they clear.");
     } else {
         for line in &m {
+            let _ = writeln!(out, "- {line}");
+        }
+    }
+    let slower = slower_setups(&setups);
+    if !slower.is_empty() {
+        let _ = writeln!(
+            out,
+            "\n### Set-ups where LAVA takes longer to clear a bowl\n\nTime to clear over each policy's cleared bowls, where a baseline cleared any.\n"
+        );
+        for line in &slower {
             let _ = writeln!(out, "- {line}");
         }
     }
@@ -463,6 +534,46 @@ mod tests {
             time_s,
             ..partial(spill_fraction, 0)
         }
+    }
+
+    #[test]
+    fn a_baseline_that_spills_less_because_it_eats_less_is_named_so() {
+        let fts = |spill| BowlRow {
+            eaten_fraction: 0.2,
+            ..row("fts", "failure", 2400.0, spill)
+        };
+        let rows = [row("lava", "success", 300.0, 0.0002), fts(0.0)];
+        let families = summarise(&rows, |r| r.family.clone());
+        assert_eq!(
+            misses(&rows, &families)[1..],
+            ["cereal: LAVA spills 0.0200 % of the food, more than fts's 0.0000 % (1 of its 1 bowls spilled, most cereal-2cm bowl 0: 0.02 %; fts ate 20 % of the food, LAVA 97 %)."]
+        );
+    }
+
+    #[test]
+    fn a_set_up_where_lava_is_slower_is_listed_though_its_family_is_faster() {
+        let at = |policy, setup: &str, time_s| BowlRow {
+            setup: setup.into(),
+            ..row(policy, "success", time_s, 0.0)
+        };
+        let rows = [
+            at("lava", "cereal-2cm", 200.0),
+            at("lava", "cereal-5.5cm", 600.0),
+            at("lava-low", "cereal-2cm", 900.0),
+            at("lava-low", "cereal-5.5cm", 500.0),
+            BowlRow {
+                cleared: false,
+                ..at("fts", "cereal-5.5cm", 2400.0)
+            },
+        ];
+        let families = summarise(&rows, |r| r.family.clone());
+        assert!(!misses(&rows, &families)
+            .iter()
+            .any(|m| m.contains("longer")));
+        assert_eq!(
+            slower_setups(&summarise(&rows, |r| r.setup.clone())),
+            ["cereal-5.5cm: LAVA 600 s against lava-low's 500 s (10.0 against 10.0 attempts; lava-low cleared 1 of 1)"]
+        );
     }
 
     #[test]
