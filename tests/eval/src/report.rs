@@ -1,6 +1,8 @@
 //! `report.md`: the paper's comparison from our runs: overall and per food family and per
 //! set-up (mean ± sd), the goals checked (LAVA's success rate, LAVA ahead of both baselines),
-//! and where a goal is missed, which bowls and why, from the per-bowl rows.
+//! and where a goal is missed, which bowls and why, from the per-bowl rows (a baseline that
+//! spilled less is said to have eaten less where it did), and the set-ups where LAVA is slower
+//! to clear though its family is not.
 //!
 //! Owns [`write_report`] and [`RunInfo`]. Invariant: every figure in the report is computed
 //! from the rows it is given; nothing is typed in by hand.
