@@ -119,29 +119,28 @@ fn spilled_in(rows: &[BowlRow], family: &str, policy: &str) -> String {
     }
 }
 
-/// The mean fraction of the food `policy` ate in its bowls of `family` (0 with no bowls).
-fn eaten_in(rows: &[BowlRow], family: &str, policy: &str) -> f64 {
+/// The mean fraction of the food `policy` ate in its bowls of `family` (`None`: no bowls).
+fn eaten_in(rows: &[BowlRow], family: &str, policy: &str) -> Option<f64> {
     let (n, sum) = bowls_of(rows, family, policy)
         .fold((0usize, 0.0), |(n, s), r| (n + 1, s + r.eaten_fraction));
-    if n == 0 {
-        0.0
-    } else {
-        sum / n as f64
-    }
+    (n > 0).then(|| sum / n as f64)
 }
 
-/// Why a baseline spilled less than LAVA, where the rows say so: it ate less of the food (a
-/// spoon that lifts little spills little); empty where it ate as much.
+/// A baseline that ate less than this share of what LAVA ate is said to have spilled less
+/// for it (a point or two of the food is no reason).
+const ATE_LESS_SHARE: f64 = 0.9;
+
+/// Why a baseline spilled less than LAVA, where the rows say so: it ate clearly less of the
+/// food (below [`ATE_LESS_SHARE`] of LAVA's: a spoon that lifts little spills little); empty
+/// where it ate about as much.
 fn ate_less(rows: &[BowlRow], family: &str, name: &str) -> String {
-    let (mine, theirs) = (eaten_in(rows, family, "lava"), eaten_in(rows, family, name));
-    if theirs < mine {
-        format!(
+    match (eaten_in(rows, family, "lava"), eaten_in(rows, family, name)) {
+        (Some(mine), Some(theirs)) if theirs < ATE_LESS_SHARE * mine => format!(
             "; {name} ate {} of the food, LAVA {}",
             pct(theirs),
             pct(mine)
-        )
-    } else {
-        String::new()
+        ),
+        _ => String::new(),
     }
 }
 
@@ -549,6 +548,21 @@ mod tests {
         assert_eq!(
             misses(&rows, &families)[1..],
             ["cereal: LAVA spills 0.0200 % of the food, more than fts's 0.0000 % (1 of its 1 bowls spilled, most cereal-2cm bowl 0: 0.02 %; fts ate 20 % of the food, LAVA 97 %)."]
+        );
+    }
+
+    #[test]
+    fn a_baseline_that_ate_about_as_much_is_not_said_to_have_eaten_less() {
+        let low = BowlRow {
+            eaten_fraction: 0.95,
+            ..row("lava-low", "success", 300.0, 0.0)
+        };
+        let rows = [row("lava", "success", 300.0, 0.0002), low];
+        assert_eq!(ate_less(&rows, "cereal", "lava-low"), "");
+        assert_eq!(
+            ate_less(&rows, "cereal", "fts"),
+            "",
+            "no fts bowls: no reason"
         );
     }
 
