@@ -8,7 +8,7 @@
 //! from the rows it is given; nothing is typed in by hand.
 
 use crate::bowl::BowlRow;
-use crate::results::{summarise, Summary};
+use crate::results::{summarise, Stat, Summary};
 use lava_vision::policy::PolicyKind;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -121,9 +121,9 @@ fn spilled_in(rows: &[BowlRow], family: &str, policy: &str) -> String {
 
 /// The mean fraction of the food `policy` ate in its bowls of `family` (`None`: no bowls).
 fn eaten_in(rows: &[BowlRow], family: &str, policy: &str) -> Option<f64> {
-    let (n, sum) = bowls_of(rows, family, policy)
-        .fold((0usize, 0.0), |(n, s), r| (n + 1, s + r.eaten_fraction));
-    (n > 0).then(|| sum / n as f64)
+    let mut bowls = bowls_of(rows, family, policy).peekable();
+    bowls.peek()?;
+    Some(Stat::of(bowls.map(|r| r.eaten_fraction)).mean)
 }
 
 /// A baseline that ate less than this share of what LAVA ate is said to have spilled less
@@ -148,17 +148,19 @@ fn ate_less(rows: &[BowlRow], family: &str, name: &str) -> String {
 /// them, one line each (the family's comparison can hide them: the goal is per family).
 fn slower_setups(setups: &[Summary]) -> Vec<String> {
     let mut out = Vec::new();
-    for l in setups
+    let lava = setups
         .iter()
-        .filter(|s| s.policy == PolicyKind::Lava.name())
-    {
-        for o in setups
+        .filter(|s| s.policy == PolicyKind::Lava.name());
+    for l in lava {
+        let others = setups
             .iter()
-            .filter(|s| s.group == l.group && s.policy != l.policy)
-        {
-            if let (Some(mine), Some(theirs)) = (&l.time_s, &o.time_s) {
-                if mine.mean > theirs.mean {
-                    out.push(format!(
+            .filter(|s| s.group == l.group && s.policy != l.policy);
+        for o in others {
+            let (Some(mine), Some(theirs)) = (&l.time_s, &o.time_s) else {
+                continue;
+            };
+            if mine.mean > theirs.mean {
+                out.push(format!(
                         "{}: LAVA {:.0} s against {}'s {:.0} s ({:.1} against {:.1} attempts; {} cleared {} of {})",
                         l.group,
                         mine.mean,
@@ -170,7 +172,6 @@ fn slower_setups(setups: &[Summary]) -> Vec<String> {
                         o.cleared,
                         o.bowls
                     ));
-                }
             }
         }
     }
